@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(coexplore VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(COEXPLORE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(COEXPLORE_BUILD_BENCH "Build coexplore_bench (Google Benchmark)" ON)
+
+include(cmake/Dependencies.cmake)
+include(cmake/Layer.cmake)
+
+if(COEXPLORE_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+# Layers, in dependency order: each may use only the ones before it.
+add_subdirectory(src/coexplore/sensor)
+add_subdirectory(src/coexplore/map)
+add_subdirectory(src/coexplore/io)
+add_subdirectory(src/coexplore/objective)
+add_subdirectory(src/coexplore/planning)
+add_subdirectory(src/coexplore/sim)
+add_subdirectory(src/coexplore/study)
+add_subdirectory(src/coexplore/cli)
+if(COEXPLORE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,26 @@
+# coexplore_layer(NAME SOURCES ... DEPS ...): one static library per layer,
+# so that the dependency direction between layers is enforced by the linker.
+function(coexplore_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(coexplore_${name} STATIC ${L_SOURCES})
+  target_include_directories(coexplore_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(coexplore_${name} PRIVATE -Wall -Wextra)
+  target_link_libraries(coexplore_${name} PUBLIC ${L_DEPS})
+endfunction()
+
+# coexplore_layer_tests(NAME SOURCES ... DEPS ...): one GoogleTest executable
+# per layer, registered with ctest. COEXPLORE_TEST_DATA points at the repo.
+function(coexplore_layer_tests name)
+  if(NOT COEXPLORE_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(coexplore_${name}_test ${T_SOURCES})
+  target_compile_options(coexplore_${name}_test PRIVATE -Wall -Wextra)
+  target_compile_definitions(coexplore_${name}_test PRIVATE
+    COEXPLORE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(coexplore_${name}_test PRIVATE coexplore_${name} ${T_DEPS}
+    GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(coexplore_${name}_test DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS ${name})
+endfunction()

@@ -1,0 +1,1 @@
+// map subcommand: written with the io layer.

@@ -1,0 +1,1 @@
+# Layer io: not yet written.

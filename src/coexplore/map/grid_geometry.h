@@ -1,0 +1,64 @@
+#pragma once
+// The geometry of a bounded, axis-aligned grid of cubic cells: its box, its
+// resolution and the conversions between world points and cells.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+
+namespace coexplore {
+
+/// Integer cell coordinates (ix, iy, iz), each in [0, dims).
+using CellIndex = Eigen::Vector3i;
+
+/// A box of cubic cells of edge `resolution`. A grid whose box is exactly one
+/// cell thick in z is a 2D grid (one layer); everything else is the same code.
+class GridGeometry {
+ public:
+  /// Grid over [min, max]; max is rounded up to a whole number of cells.
+  /// Throws std::invalid_argument for a non-positive or non-finite resolution
+  /// or an empty/inverted box.
+  GridGeometry(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double resolution);
+
+  /// A single-layer 2D grid over [min_xy, max_xy], z in [0, resolution).
+  static GridGeometry Planar(const Eigen::Vector2d& min_xy, const Eigen::Vector2d& max_xy,
+                             double resolution);
+
+  double resolution() const { return res_; }
+  const Eigen::Vector3d& min() const { return min_; }
+  /// The (rounded-up) upper corner of the box.
+  Eigen::Vector3d max() const { return min_ + dims_.cast<double>() * res_; }
+  const CellIndex& dims() const { return dims_; }
+  int64_t num_cells() const { return static_cast<int64_t>(dims_.x()) * dims_.y() * dims_.z(); }
+  bool is_planar() const { return dims_.z() == 1; }
+  /// Linear-index stride of a unit step along each axis.
+  Eigen::Matrix<int64_t, 3, 1> strides() const { return {1, dims_.x(), int64_t(dims_.x()) * dims_.y()}; }
+
+  /// True when p lies in the half-open box [min, max).
+  bool contains(const Eigen::Vector3d& p) const;
+  bool contains(const CellIndex& c) const {
+    return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
+  }
+  /// The cell holding p (floor convention: a point on a face belongs to the upper cell).
+  /// Not clamped; check contains() on the result.
+  CellIndex cell_of(const Eigen::Vector3d& p) const;
+  Eigen::Vector3d center(const CellIndex& c) const {
+    return min_ + (c.cast<double>().array() + 0.5).matrix() * res_;
+  }
+  Eigen::Vector3d center(int64_t linear) const { return center(cell(linear)); }
+  int64_t linear(const CellIndex& c) const {
+    return c.x() + int64_t(dims_.x()) * (c.y() + int64_t(dims_.y()) * c.z());
+  }
+  CellIndex cell(int64_t linear) const;
+
+  bool operator==(const GridGeometry& o) const {
+    return res_ == o.res_ && min_ == o.min_ && dims_ == o.dims_;
+  }
+
+ private:
+  Eigen::Vector3d min_;
+  double res_;
+  CellIndex dims_;
+};
+
+}  // namespace coexplore

@@ -1,0 +1,57 @@
+#include "coexplore/map/occupancy_grid.h"
+
+namespace coexplore {
+
+OccupancyGrid::OccupancyGrid(const GridGeometry& geometry)
+    : geom_(geometry),
+      log_odds_(geometry.num_cells(), 0.0f),
+      flags_(geometry.num_cells(), 0),
+      distance_(geometry.num_cells(), std::numeric_limits<float>::infinity()),
+      map_entropy_(static_cast<double>(geometry.num_cells())) {}
+
+void OccupancyGrid::set_log_odds(int64_t i, float l) {
+  const float old = log_odds_[i];
+  flags_[i] |= kObserved;
+  if (l == old) return;
+  log_odds_[i] = l;
+  const double dh = binary_entropy_log_odds(l) - binary_entropy_log_odds(old);
+  map_entropy_ += dh;
+  if (flags_[i] & kRoi) roi_entropy_ += dh;
+}
+
+void OccupancyGrid::set_roi(int64_t i, bool in_roi) {
+  if (in_roi == bool(flags_[i] & kRoi)) return;
+  const double h = binary_entropy_log_odds(log_odds_[i]);
+  if (in_roi) {
+    flags_[i] |= kRoi;
+    roi_entropy_ += h;
+  } else {
+    flags_[i] &= static_cast<uint8_t>(~kRoi);
+    roi_entropy_ -= h;
+  }
+}
+
+std::pair<double, double> OccupancyGrid::recompute_entropy_bits() const {
+  double map = 0.0, roi = 0.0;
+  for (int64_t i = 0; i < num_cells(); ++i) {
+    const double h = binary_entropy_log_odds(log_odds_[i]);
+    map += h;
+    if (flags_[i] & kRoi) roi += h;
+  }
+  return {map, roi};
+}
+
+MapCounts OccupancyGrid::counts() const {
+  MapCounts c;
+  for (int64_t i = 0; i < num_cells(); ++i) {
+    switch (state(i)) {
+      case CellState::kUnknown: ++c.unknown; break;
+      case CellState::kFree: ++c.free; break;
+      case CellState::kOccupied: ++c.occupied; break;
+    }
+    if (flags_[i] & kRoi) ++c.roi;
+  }
+  return c;
+}
+
+}  // namespace coexplore

@@ -1,0 +1,25 @@
+#pragma once
+// The inverse sensor model of one sensor: log-odds increments and clamping.
+
+#include <string>
+
+namespace coexplore {
+
+/// Hit/miss probabilities and clamping bounds of a sensor's log-odds update.
+/// Defaults are OctoMap's (p_hit 0.7, p_miss 0.4, clamp [0.1192, 0.971]).
+struct OccupancyModel {
+  double p_hit = 0.7;
+  double p_miss = 0.4;
+  double p_min = 0.1192;
+  double p_max = 0.971;
+
+  /// Throws std::invalid_argument naming the bad value unless
+  /// 0 < p_min < p_miss < 0.5 < p_hit < p_max < 1 (p_min <= p_miss, p_hit <= p_max).
+  void validate() const;
+  float l_hit() const;
+  float l_miss() const;
+  float l_min() const;
+  float l_max() const;
+};
+
+}  // namespace coexplore

@@ -1,0 +1,60 @@
+#pragma once
+// Fuses range scans into an OccupancyGrid by exact raycasting: the log-odds
+// update with OctoMap's per-scan rules, and the distance update of eq. 1.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "coexplore/map/occupancy_grid.h"
+#include "coexplore/map/occupancy_model.h"
+
+namespace coexplore {
+
+/// How one sensor's scans are fused.
+struct ScanOptions {
+  OccupancyModel model;
+  /// Points farther than this from the origin are no-return rays: they clear
+  /// the cells up to max_range and mark nothing occupied.
+  double max_range = 5.0;
+  /// Apply the distance update of eq. 1 (extend each hit ray by distance_max).
+  bool update_distance = true;
+  /// d_max of eq. 1: the robot's maximum sensor range.
+  double distance_max = 5.0;
+
+  /// Throws std::invalid_argument naming the bad value.
+  void validate() const;
+};
+
+/// What one integrate() call did.
+struct ScanReport {
+  int64_t rays = 0;               ///< finite points processed
+  int64_t hits = 0;               ///< points that marked a cell occupied
+  int64_t no_return = 0;          ///< points beyond max_range (cleared only)
+  int64_t skipped_nonfinite = 0;  ///< NaN/inf points, never integrated
+  int64_t cells_hit = 0;          ///< distinct cells updated as occupied
+  int64_t cells_missed = 0;       ///< distinct cells updated as free
+};
+
+/// Integrates scans into one grid. Within a scan every cell is updated at most
+/// once and a hit beats a miss, as OctoMap's insertPointCloud does: cells a ray
+/// traverses before its end cell are misses, the end cell of a real return is a
+/// hit, and the cell holding a truncated (max-range) end point is left alone.
+/// Keeps per-cell scratch, so reuse one integrator per grid.
+class ScanIntegrator {
+ public:
+  explicit ScanIntegrator(const GridGeometry& geometry);
+
+  /// Fuses the world-frame points seen from `origin`.
+  ScanReport integrate(OccupancyGrid& grid, const Eigen::Vector3d& origin,
+                       std::span<const Eigen::Vector3f> points, const ScanOptions& options);
+
+ private:
+  bool begin_scan();
+  std::vector<uint32_t> mark_;  // (scan id << 1) | is_hit for cells touched this scan
+  std::vector<int64_t> hit_cell_;
+  uint32_t scan_ = 0;
+};
+
+}  // namespace coexplore

@@ -1,0 +1,1 @@
+# Layer objective: not yet written.

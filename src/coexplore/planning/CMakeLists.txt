@@ -1,0 +1,1 @@
+# Layer planning: not yet written.

@@ -1,0 +1,112 @@
+#include "coexplore/sensor/depth_camera.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace coexplore {
+
+DepthCamera::DepthCamera(const Intrinsics& k, double min_range, double max_range, int downsample)
+    : k_(k), min_range_(min_range), max_range_(max_range), ds_(downsample) {
+  if (k.width <= 0 || k.height <= 0) {
+    throw std::invalid_argument(fmt::format("camera size must be positive, got {}x{}", k.width, k.height));
+  }
+  if (!(k.fx > 0 && k.fy > 0 && std::isfinite(k.fx) && std::isfinite(k.fy))) {
+    throw std::invalid_argument(fmt::format("focal lengths must be positive, got fx {} fy {}", k.fx, k.fy));
+  }
+  if (!(std::isfinite(k.cx) && std::isfinite(k.cy))) {
+    throw std::invalid_argument("principal point is not finite");
+  }
+  if (!(min_range >= 0 && max_range > min_range && std::isfinite(max_range))) {
+    throw std::invalid_argument(
+        fmt::format("camera range must satisfy 0 <= min < max, got [{}, {}]", min_range, max_range));
+  }
+  if (downsample < 1) {
+    throw std::invalid_argument(fmt::format("downsampling must be >= 1, got {}", downsample));
+  }
+}
+
+DepthCamera DepthCamera::FromFov(int width, int height, double hfov, double vfov, double min_range,
+                                 double max_range, int downsample) {
+  if (!(hfov > 0 && hfov < M_PI && vfov > 0 && vfov < M_PI)) {
+    throw std::invalid_argument(fmt::format("field of view must be in (0, pi), got {} x {}", hfov, vfov));
+  }
+  Intrinsics k;
+  k.width = width;
+  k.height = height;
+  k.fx = 0.5 * width / std::tan(0.5 * hfov);
+  k.fy = 0.5 * height / std::tan(0.5 * vfov);
+  k.cx = 0.5 * width - 0.5;
+  k.cy = 0.5 * height - 0.5;
+  return DepthCamera(k, min_range, max_range, downsample);
+}
+
+DepthCamera DepthCamera::D455(double max_range, int downsample, double min_range) {
+  return FromFov(848, 480, 87.0 * M_PI / 180.0, 58.0 * M_PI / 180.0, min_range, max_range, downsample);
+}
+
+double DepthCamera::hfov() const { return 2.0 * std::atan(0.5 * k_.width / k_.fx); }
+double DepthCamera::vfov() const { return 2.0 * std::atan(0.5 * k_.height / k_.fy); }
+
+std::optional<Eigen::Vector2d> DepthCamera::project(const Eigen::Vector3d& p) const {
+  if (!(p.z() > 0.0)) return std::nullopt;
+  return Eigen::Vector2d(k_.fx * p.x() / p.z() + k_.cx, k_.fy * p.y() / p.z() + k_.cy);
+}
+
+std::vector<Eigen::Vector3f> DepthCamera::unit_rays() const {
+  std::vector<Eigen::Vector3f> rays;
+  rays.reserve(static_cast<size_t>(rows()) * cols());
+  for (int v = 0; v < k_.height; v += ds_) {
+    for (int u = 0; u < k_.width; u += ds_) {
+      rays.push_back(back_project(u, v, 1.0).normalized().cast<float>());
+    }
+  }
+  return rays;
+}
+
+std::vector<Eigen::Vector3f> DepthCamera::depth_to_points(const DepthImage& image,
+                                                          const Eigen::Isometry3d& world_from_camera,
+                                                          NoReturnPolicy no_return) const {
+  if (image.width != k_.width || image.height != k_.height ||
+      image.depth.size() != static_cast<size_t>(image.width) * image.height) {
+    throw std::invalid_argument(fmt::format("depth image is {}x{}, camera expects {}x{}", image.width,
+                                            image.height, k_.width, k_.height));
+  }
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(static_cast<size_t>(rows()) * cols());
+  const double beyond = max_range_ * 1.01 + 1e-3;
+  for (int v = 0; v < k_.height; v += ds_) {
+    for (int u = 0; u < k_.width; u += ds_) {
+      const double z = image.at(u, v);
+      Eigen::Vector3d pc = back_project(u, v, z);
+      if (!(std::isfinite(z) && z > 0.0)) {
+        // No return: free space out to max range, or nothing.
+        if (no_return == NoReturnPolicy::kIgnore) continue;
+        pc = back_project(u, v, 1.0).normalized() * beyond;
+      } else if (pc.norm() < min_range_) {
+        continue;  // closer than the sensor can measure: not a reading
+      }
+      // Returns beyond max range are kept: the integrator truncates them.
+      out.push_back((world_from_camera * pc).cast<float>());
+    }
+  }
+  return out;
+}
+
+DepthImage DepthCamera::points_to_depth(const std::vector<Eigen::Vector3f>& points) const {
+  DepthImage img{k_.width, k_.height, std::vector<float>(static_cast<size_t>(k_.width) * k_.height, 0.0f)};
+  for (const auto& pf : points) {
+    const Eigen::Vector3d p = pf.cast<double>();
+    if (!p.allFinite()) continue;
+    const auto px = project(p);
+    if (!px) continue;
+    const int u = static_cast<int>(std::lround(px->x()));
+    const int v = static_cast<int>(std::lround(px->y()));
+    if (u < 0 || v < 0 || u >= k_.width || v >= k_.height) continue;
+    float& d = img.depth[static_cast<size_t>(v) * k_.width + u];
+    if (d == 0.0f || p.z() < d) d = static_cast<float>(p.z());
+  }
+  return img;
+}
+
+}  // namespace coexplore

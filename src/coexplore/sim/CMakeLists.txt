@@ -1,0 +1,1 @@
+# Layer sim: not yet written.

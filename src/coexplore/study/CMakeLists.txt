@@ -1,0 +1,1 @@
+# Layer study: not yet written.
