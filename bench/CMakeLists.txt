@@ -1,1 +1,11 @@
-# Benchmarks: not yet written.
+# coexplore_bench: one Google Benchmark executable; each layer adds a *_bench.cc here.
+file(GLOB COEXPLORE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+add_executable(coexplore_bench ${COEXPLORE_BENCH_SOURCES})
+target_compile_options(coexplore_bench PRIVATE -Wall -Wextra)
+target_compile_definitions(coexplore_bench PRIVATE COEXPLORE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+foreach(layer sensor map io objective planning sim study)
+  if(TARGET coexplore_${layer})
+    target_link_libraries(coexplore_bench PRIVATE coexplore_${layer})
+  endif()
+endforeach()
+target_link_libraries(coexplore_bench PRIVATE coexplore_octomap benchmark::benchmark benchmark::benchmark_main)
