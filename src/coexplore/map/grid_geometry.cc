@@ -1,5 +1,6 @@
 #include "coexplore/map/grid_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -41,14 +42,20 @@ GridGeometry GridGeometry::Planar(const Eigen::Vector2d& min_xy, const Eigen::Ve
 }
 
 bool GridGeometry::contains(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d hi = max();
-  return (p.array() >= min_.array()).all() && (p.array() < hi.array()).all();
+  // Defined through cell_of so that the two can never disagree by rounding
+  // (min + dims * res may round below a point whose cell index is dims).
+  if (!p.allFinite()) return false;
+  return contains(cell_of(p));
 }
 
 CellIndex GridGeometry::cell_of(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d q = (p - min_) / res_;
-  return {static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
-          static_cast<int>(std::floor(q.z()))};
+  // Clamped to a range that cannot overflow int for points far outside.
+  auto axis = [&](int a) {
+    const double q = std::floor((p[a] - min_[a]) / res_);
+    if (std::isnan(q)) return -1;
+    return static_cast<int>(std::clamp(q, -1.0e9, 1.0e9));
+  };
+  return {axis(0), axis(1), axis(2)};
 }
 
 CellIndex GridGeometry::cell(int64_t linear) const {

@@ -34,13 +34,14 @@ class GridGeometry {
   /// Linear-index stride of a unit step along each axis.
   Eigen::Matrix<int64_t, 3, 1> strides() const { return {1, dims_.x(), int64_t(dims_.x()) * dims_.y()}; }
 
-  /// True when p lies in the half-open box [min, max).
+  /// True when p lies in the half-open box [min, max), i.e. cell_of(p) is a grid cell
+  /// (false for non-finite p).
   bool contains(const Eigen::Vector3d& p) const;
   bool contains(const CellIndex& c) const {
     return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
   }
   /// The cell holding p (floor convention: a point on a face belongs to the upper cell).
-  /// Not clamped; check contains() on the result.
+  /// Not clamped to the grid (only to +-1e9); check contains() on the result.
   CellIndex cell_of(const Eigen::Vector3d& p) const;
   Eigen::Vector3d center(const CellIndex& c) const {
     return min_ + (c.cast<double>().array() + 0.5).matrix() * res_;
