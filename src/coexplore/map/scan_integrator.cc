@@ -33,9 +33,14 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
                                      const ScanOptions& options) {
   const GridGeometry& g = grid.geometry();
   if (static_cast<int64_t>(mark_.size()) != g.num_cells()) {
-    throw std::invalid_argument("ScanIntegrator used with a grid of another size");
+    throw std::invalid_argument(fmt::format("ScanIntegrator built for {} cells used with a grid of {}",
+                                            mark_.size(), g.num_cells()));
   }
-  if (!origin.allFinite()) throw std::invalid_argument("scan origin is not finite");
+  if (!origin.allFinite()) {
+    throw std::invalid_argument(fmt::format("scan origin is not finite, got ({}, {}, {})", origin.x(),
+                                            origin.y(), origin.z()));
+  }
+  options.validate();
   begin_scan();
   const uint32_t touched = scan_ << 1;
   const uint32_t hit_mark = touched | 1u;
@@ -70,46 +75,51 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
   }
 
   // Pass 2: misses along every ray, and the distance update along hit rays.
+  // The walk to a point always ends in floor(point) (see traverse_segment), so
+  // "every visited cell but the last" is exactly OctoMap's computeRayKeys set.
+  // The end cell of a hit ray carries this scan's hit mark and is skipped by
+  // the mark test; the end cell of a truncated ray is skipped by index.
   const double res = g.resolution();
+  const bool dist = options.update_distance;
   int64_t missed = 0;
+  auto miss = [&](int64_t idx) {
+    if ((mark_[idx] >> 1) != scan_) {
+      mark_[idx] = touched;
+      grid.add_log_odds(idx, l_miss, l_min, l_max);
+      ++missed;
+    }
+  };
   for (size_t k = 0; k < points.size(); ++k) {
     if (hit_cell_[k] == -2) continue;
     const Eigen::Vector3d p = points[k].cast<double>();
     const Eigen::Vector3d ray = p - origin;
     const double range = ray.norm();
-    if (range == 0.0) continue;
     const int64_t hit = hit_cell_[k];
     if (hit >= 0) {
-      // Misses stop at the hit cell; with the distance update on, the walk
-      // continues distance_max behind it (eq. 1).
-      const double extend = options.update_distance ? options.distance_max : 0.0;
-      const Eigen::Vector3d end = p + ray * (extend / range);
-      const double t_hit = range / (range + extend);
       const CellIndex hc = g.cell_of(p);
-      const bool dist = options.update_distance;
-      traverse_segment(g, origin, end, [&](const CellIndex& c, int64_t idx, double t_enter, double) {
-        if (t_enter < t_hit && (mark_[idx] >> 1) != scan_) {
-          mark_[idx] = touched;
-          grid.add_log_odds(idx, l_miss, l_min, l_max);
-          ++missed;
-        }
-        if (dist) {
-          const float d = static_cast<float>(res * (c - hc).cast<double>().norm());
-          grid.lower_distance(idx, d);
-        }
-        return dist || t_enter < t_hit;
+      auto lower = [&](const CellIndex& c, int64_t idx) {
+        grid.lower_distance(idx, static_cast<float>(res * (c - hc).cast<double>().norm()));
+      };
+      traverse_segment(g, origin, p, [&](const CellIndex& c, int64_t idx, double, double) {
+        miss(idx);
+        if (dist) lower(c, idx);
+        return true;
       });
+      if (dist && range > 0.0) {
+        // Eq. 1 behind the hit: extend the ray by distance_max.
+        const Eigen::Vector3d end = p + ray * (options.distance_max / range);
+        traverse_segment(g, p, end, [&](const CellIndex& c, int64_t idx, double, double) {
+          lower(c, idx);
+          return true;
+        });
+      }
     } else {
       // No return (or a return outside the map): clear up to the truncated end,
       // leaving the cell that holds the truncated end point itself.
       const Eigen::Vector3d end = range > max_range ? Eigen::Vector3d(origin + ray * (max_range / range)) : p;
       const int64_t end_idx = g.contains(end) ? g.linear(g.cell_of(end)) : -1;
       traverse_segment(g, origin, end, [&](const CellIndex&, int64_t idx, double, double) {
-        if (idx != end_idx && (mark_[idx] >> 1) != scan_) {
-          mark_[idx] = touched;
-          grid.add_log_odds(idx, l_miss, l_min, l_max);
-          ++missed;
-        }
+        if (idx != end_idx) miss(idx);
         return true;
       });
     }
