@@ -1,1 +1,9 @@
-# Layer io: not yet written.
+# Layer io: file formats (point clouds, depth PNG, YAML poses/config/observations,
+# OctoMap/PLY/JSON writers), atomic output files, and the map-fusion job.
+find_library(COEXPLORE_STB_LIBRARY stb REQUIRED)  # libstb-dev ships the stb_image implementation
+coexplore_layer(io
+  SOURCES atomic_file.cc parse_util.cc ply.cc pcd.cc depth_png.cc yaml_util.cc pose_yaml.cc
+          config.cc observation.cc map_writers.cc map_fusion.cc
+  DEPS coexplore_map yaml-cpp nlohmann_json::nlohmann_json coexplore_octomap fmt::fmt)
+target_include_directories(coexplore_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(coexplore_io PRIVATE ${COEXPLORE_STB_LIBRARY})
