@@ -28,6 +28,9 @@ DepthCamera::DepthCamera(const Intrinsics& k, double min_range, double max_range
 
 DepthCamera DepthCamera::FromFov(int width, int height, double hfov, double vfov, double min_range,
                                  double max_range, int downsample) {
+  if (width <= 0 || height <= 0) {
+    throw std::invalid_argument(fmt::format("camera size must be positive, got {}x{}", width, height));
+  }
   if (!(hfov > 0 && hfov < M_PI && vfov > 0 && vfov < M_PI)) {
     throw std::invalid_argument(fmt::format("field of view must be in (0, pi), got {} x {}", hfov, vfov));
   }
@@ -45,8 +48,14 @@ DepthCamera DepthCamera::D455(double max_range, int downsample, double min_range
   return FromFov(848, 480, 87.0 * M_PI / 180.0, 58.0 * M_PI / 180.0, min_range, max_range, downsample);
 }
 
-double DepthCamera::hfov() const { return 2.0 * std::atan(0.5 * k_.width / k_.fx); }
-double DepthCamera::vfov() const { return 2.0 * std::atan(0.5 * k_.height / k_.fy); }
+// Angles to the two image edges (-0.5 and size - 0.5), so an off-centre
+// principal point is handled too.
+double DepthCamera::hfov() const {
+  return std::atan((k_.cx + 0.5) / k_.fx) + std::atan((k_.width - 0.5 - k_.cx) / k_.fx);
+}
+double DepthCamera::vfov() const {
+  return std::atan((k_.cy + 0.5) / k_.fy) + std::atan((k_.height - 0.5 - k_.cy) / k_.fy);
+}
 
 std::optional<Eigen::Vector2d> DepthCamera::project(const Eigen::Vector3d& p) const {
   if (!(p.z() > 0.0)) return std::nullopt;

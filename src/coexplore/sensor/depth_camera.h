@@ -51,6 +51,7 @@ class DepthCamera {
   /// Number of used pixel columns / rows after downsampling.
   int cols() const { return (k_.width + ds_ - 1) / ds_; }
   int rows() const { return (k_.height + ds_ - 1) / ds_; }
+  /// Full horizontal / vertical field of view (radians) between the image edges.
   double hfov() const;
   double vfov() const;
 
