@@ -10,6 +10,9 @@
 #include <vector>
 
 #include "coexplore/map/occupancy_grid.h"
+#include "coexplore/objective/params.h"
+#include "coexplore/objective/rays.h"
+#include "coexplore/sensor/depth_camera.h"
 
 namespace coexplore {
 
@@ -29,5 +32,22 @@ class Objective {
 /// the number of threads.
 std::vector<double> score_viewpoints(const Objective& objective, const OccupancyGrid& map,
                                      std::span<const Eigen::Isometry3d> viewpoints);
+
+/// Builds the objective called `name` ("csqmi", "roi_csqmi" or "oavi") casting
+/// `rays` out to params.max_range. Throws std::invalid_argument for an unknown
+/// name (quoting it), invalid params or an empty ray pattern.
+std::unique_ptr<Objective> make_objective(std::string_view name, const ObjectiveParams& params,
+                                          RayPattern rays);
+
+/// The same with the rays a viewpoint casts on maps of `geometry`: a grid over
+/// the camera's hfov x vfov at params.resolved_ray_spacing(resolution) for a 3D
+/// grid, or an omnidirectional in-plane fan of params.resolved_planar_beams
+/// beams for a planar grid.
+std::unique_ptr<Objective> make_objective(std::string_view name, const ObjectiveParams& params,
+                                          const DepthCamera& camera, const GridGeometry& geometry);
+
+/// The ray pattern the second make_objective overload uses.
+RayPattern viewpoint_ray_pattern(const ObjectiveParams& params, const DepthCamera& camera,
+                                 const GridGeometry& geometry);
 
 }  // namespace coexplore

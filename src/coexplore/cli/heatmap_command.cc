@@ -1,0 +1,108 @@
+// heatmap subcommand: the paper's 2D numerical example (figures 3 and 4).
+// Computes every objective over the 100 x 100 grid (objective/heatmap2d.h),
+// writes the CSVs atomically and renders the PNGs with python/heatmap_figures.py.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "coexplore/io/atomic_file.h"
+#include "coexplore/objective/heatmap2d.h"
+
+namespace coexplore::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct HeatmapOptions {
+  std::string config;
+  std::string out;
+  std::string python = "/usr/bin/python3";  // Debian's, which has matplotlib
+  std::string plot_script;
+  bool no_plots = false;
+};
+
+// The plotting script: --plot-script, else the source tree the binary was
+// built from, else python/ beside or above the executable or the working directory.
+fs::path find_plot_script(const HeatmapOptions& o) {
+  if (!o.plot_script.empty()) return o.plot_script;
+  std::vector<fs::path> candidates;
+#ifdef COEXPLORE_SOURCE_DIR
+  candidates.push_back(fs::path(COEXPLORE_SOURCE_DIR) / "python/heatmap_figures.py");
+#endif
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (fs::path d = exe.parent_path(); !d.empty() && d != d.root_path(); d = d.parent_path()) {
+      candidates.push_back(d / "python/heatmap_figures.py");
+    }
+  }
+  candidates.push_back(fs::current_path() / "python/heatmap_figures.py");
+  for (const auto& c : candidates) {
+    if (fs::is_regular_file(c, ec)) return c;
+  }
+  throw std::runtime_error("python/heatmap_figures.py not found; pass --plot-script PATH or --no-plots");
+}
+
+// Runs argv without a shell (no quoting issues) and waits for it.
+void run_process(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) throw std::runtime_error("waitpid failed");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error(fmt::format("plotting failed: {} {} exited with status {}", args[0], args[1],
+                                         WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+  }
+}
+
+void run_heatmap(const HeatmapOptions& o) {
+  const Heatmap2DParams params =
+      o.config.empty() ? parse_heatmap2d_params(YAML::Node()) : parse_heatmap2d_params(YAML::LoadFile(o.config));
+  const Heatmap2D h = compute_heatmap2d(params);
+  const fs::path dir(o.out);
+  fs::create_directories(dir);
+  AtomicFileSet files;  // all CSVs appear together or none
+  for (const auto& [name, text] : heatmap2d_csv_files(h)) {
+    files.stage(dir / name, [&text](std::ostream& s) { s << text; });
+  }
+  files.commit();
+  fmt::print("heatmap: {} x {} grid, {} beams of {} m, wrote CSVs to {}\n", h.width, h.height,
+             params.objective.resolved_planar_beams(params.resolution), params.objective.max_range, dir.string());
+  if (o.no_plots) return;
+  const fs::path script = find_plot_script(o);
+  run_process({o.python, script.string(), dir.string()});
+  fmt::print("heatmap: wrote PNGs to {}\n", dir.string());
+}
+
+}  // namespace
+
+void register_heatmap_command(CLI::App& app) {
+  auto opts = std::make_shared<HeatmapOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "heatmap", "The paper's 2D example (figs. 3-4): every objective at every non-occupied cell");
+  cmd->add_option("--config", opts->config, "YAML with optional 'heatmap' and 'objective' sections")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", opts->out, "Output folder for the CSVs and PNGs")->required();
+  cmd->add_option("--python", opts->python, "Python interpreter with matplotlib")->capture_default_str();
+  cmd->add_option("--plot-script", opts->plot_script, "Path to python/heatmap_figures.py");
+  cmd->add_flag("--no-plots", opts->no_plots, "Write the CSVs only");
+  cmd->callback([opts] { run_heatmap(*opts); });
+}
+
+}  // namespace coexplore::cli

@@ -1,0 +1,94 @@
+#include "coexplore/objective/params.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace coexplore {
+
+void ObjectiveParams::validate() const {
+  auto finite_nonneg = [](std::string_view what, double v) {
+    if (!(std::isfinite(v) && v >= 0.0)) {
+      throw std::invalid_argument(fmt::format("{} must be finite and non-negative, got {}", what, v));
+    }
+  };
+  finite_nonneg("alpha_roi", alpha_roi);
+  finite_nonneg("alpha_pa", alpha_pa);
+  if (!(std::isfinite(range_sigma) && range_sigma > 0.0)) {
+    throw std::invalid_argument(fmt::format("range_sigma must be positive, got {}", range_sigma));
+  }
+  if (!(csqmi_band_sigmas > 0.0)) {  // +inf allowed: band off
+    throw std::invalid_argument(
+        fmt::format("csqmi_band_sigmas must be positive (or .inf), got {}", csqmi_band_sigmas));
+  }
+  finite_nonneg("ray_spacing", ray_spacing);
+  if (!(std::isfinite(max_range) && max_range > 0.0)) {
+    throw std::invalid_argument(fmt::format("max_range must be positive, got {}", max_range));
+  }
+  if (planar_beams < 0) {
+    throw std::invalid_argument(fmt::format("planar_beams must be non-negative, got {}", planar_beams));
+  }
+}
+
+double ObjectiveParams::resolved_ray_spacing(double resolution) const {
+  return ray_spacing > 0.0 ? ray_spacing : resolution / max_range;
+}
+
+int ObjectiveParams::resolved_planar_beams(double resolution) const {
+  if (planar_beams > 0) return planar_beams;
+  return std::max(1, static_cast<int>(std::ceil(2.0 * M_PI / resolved_ray_spacing(resolution) - 1e-9)));
+}
+
+void check_objective_name(std::string_view name) {
+  if (std::find(std::begin(kObjectiveNames), std::end(kObjectiveNames), name) ==
+      std::end(kObjectiveNames)) {
+    throw std::invalid_argument(
+        fmt::format("unknown objective '{}' (expected csqmi, roi_csqmi or oavi)", name));
+  }
+}
+
+namespace {
+
+template <class T>
+T read_scalar(const YAML::Node& node, const std::string& key) {
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    throw std::invalid_argument(fmt::format("objective.{}: expected a number, got '{}'", key,
+                                            node.IsScalar() ? node.Scalar() : std::string("<non-scalar>")));
+  }
+}
+
+}  // namespace
+
+ObjectiveParams parse_objective_params(const YAML::Node& section, ObjectiveParams p) {
+  if (!section.IsDefined() || section.IsNull()) {
+    p.validate();
+    return p;
+  }
+  if (!section.IsMap()) throw std::invalid_argument("objective section must be a map");
+  for (const auto& kv : section) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& v = kv.second;
+    if (key == "alpha_roi") p.alpha_roi = read_scalar<double>(v, key);
+    else if (key == "alpha_pa") p.alpha_pa = read_scalar<double>(v, key);
+    else if (key == "range_sigma") p.range_sigma = read_scalar<double>(v, key);
+    else if (key == "csqmi_band_sigmas") p.csqmi_band_sigmas = read_scalar<double>(v, key);
+    else if (key == "ray_spacing") p.ray_spacing = read_scalar<double>(v, key);
+    else if (key == "max_range") p.max_range = read_scalar<double>(v, key);
+    else if (key == "planar_beams") p.planar_beams = read_scalar<int>(v, key);
+    else {
+      throw std::invalid_argument(fmt::format(
+          "unknown key 'objective.{}' (allowed: alpha_roi, alpha_pa, range_sigma, "
+          "csqmi_band_sigmas, ray_spacing, max_range, planar_beams)",
+          key));
+    }
+  }
+  p.validate();
+  return p;
+}
+
+}  // namespace coexplore

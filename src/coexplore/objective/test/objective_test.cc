@@ -1,0 +1,224 @@
+// Viewpoint-level properties shared by all objectives, the ray patterns, the
+// factory and thread-count independence of score_viewpoints.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <random>
+
+#include "coexplore/objective/evaluate.h"
+#include "coexplore/objective/objective.h"
+#include "coexplore/sensor/frames.h"
+
+namespace coexplore {
+namespace {
+
+constexpr const char* kAll[] = {"csqmi", "roi_csqmi", "oavi"};
+
+GridGeometry small_geometry() { return GridGeometry({0, 0, 0}, {9, 9, 3}, 0.3); }
+
+OccupancyGrid filled(const GridGeometry& g, bool known_free, bool roi) {
+  OccupancyGrid m(g);
+  for (int64_t i = 0; i < m.num_cells(); ++i) {
+    if (known_free) m.set_log_odds(i, -6.9f);  // o = 0.001: fully known
+    if (roi) m.set_roi(i, true);
+  }
+  return m;
+}
+
+std::unique_ptr<Objective> make(std::string_view name, const GridGeometry& g, ObjectiveParams p = {}) {
+  return make_objective(name, p, DepthCamera::D455(5.0, 2), g);
+}
+
+TEST(RayPattern, CameraGridCoversTheFieldOfView) {
+  const DepthCamera cam = DepthCamera::D455(5.0, 2);
+  const RayPattern r = camera_ray_pattern(cam.hfov(), cam.vfov(), 0.3 / 5.0);
+  EXPECT_EQ(r.directions.size(), size_t(26 * 17));
+  EXPECT_FALSE(r.world_frame);
+  for (const auto& d : r.directions) {
+    EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+    EXPECT_LE(std::fabs(d.x() / d.z()), std::tan(0.5 * cam.hfov()) + 1e-12);
+    EXPECT_LE(std::fabs(d.y() / d.z()), std::tan(0.5 * cam.vfov()) + 1e-12);
+  }
+  EXPECT_THROW(camera_ray_pattern(cam.hfov(), cam.vfov(), 0.0), std::invalid_argument);
+}
+
+TEST(RayPattern, PlanarFanIsOmnidirectionalInThePlane) {
+  const RayPattern r = planar_fan_pattern(8);
+  ASSERT_EQ(r.directions.size(), 8u);
+  EXPECT_TRUE(r.world_frame);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& d : r.directions) {
+    EXPECT_EQ(d.z(), 0.0);
+    sum += d;
+  }
+  EXPECT_LT(sum.norm(), 1e-12);
+  ObjectiveParams p;
+  p.max_range = 3.0;
+  EXPECT_EQ(p.resolved_planar_beams(0.1), 189);  // ceil(2 pi * 3 / 0.1)
+}
+
+TEST(CastRay, MidpointDistancesAndOriginCellExcluded) {
+  const GridGeometry g = small_geometry();
+  const Eigen::Vector3d origin = g.center(CellIndex(2, 5, 5));
+  std::vector<RayCell> cells;
+  cast_ray(g, origin, Eigen::Vector3d::UnitX(), 1.0, cells);
+  // Cells 3, 4 fully (mu = 0.3, 0.6); cell 5 from 0.75 to max range 1.0 (mu 0.875).
+  ASSERT_EQ(cells.size(), 3u);
+  const double expected_mu[] = {0.3, 0.6, 0.875};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(cells[k].index, g.linear(CellIndex(3 + k, 5, 5)));
+    EXPECT_NEAR(cells[k].mu, expected_mu[k], 1e-12);
+  }
+  // Stops at the map boundary.
+  cells.clear();
+  cast_ray(g, origin, -Eigen::Vector3d::UnitX(), 5.0, cells);
+  EXPECT_EQ(cells.size(), 2u);
+}
+
+TEST(Objectives, KnownCellsScoreFarBelowUnknownCells) {
+  const GridGeometry g = small_geometry();
+  const OccupancyGrid unknown = filled(g, false, true), known = filled(g, true, true);
+  const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(5, 15, 5)), 0.0);
+  for (const char* name : kAll) {
+    const auto obj = make(name, g);
+    const double u = obj->score(unknown, pose), k = obj->score(known, pose);
+    EXPECT_GT(u, 0.0) << name;
+    EXPECT_LT(k, 0.2 * u) << name << ": known " << k << " unknown " << u;
+  }
+}
+
+TEST(Objectives, ZeroLengthRaysScoreZero) {
+  const GridGeometry g = small_geometry();
+  const OccupancyGrid m = filled(g, false, true);
+  ObjectiveParams p;
+  p.max_range = 0.1;  // never leaves the sensor's own cell (centre to face: 0.15 m)
+  p.ray_spacing = 0.1;
+  const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(5, 15, 5)), 0.3);
+  for (const char* name : kAll) EXPECT_EQ(make(name, g, p)->score(m, pose), 0.0) << name;
+}
+
+TEST(Objectives, RoiCsqmiEqualsCsqmiWhenAllRoiAndZeroWhenNone) {
+  const GridGeometry g = small_geometry();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> u(-2.0f, 3.5f);
+  OccupancyGrid all(g), none(g);
+  for (int64_t i = 0; i < all.num_cells(); ++i) {
+    if (i % 3 != 0) {  // a third unknown, the rest random log-odds
+      const float l = u(rng);
+      all.set_log_odds(i, l);
+      none.set_log_odds(i, l);
+    }
+    all.set_roi(i, true);
+  }
+  const auto csqmi = make("csqmi", g), roi = make("roi_csqmi", g);
+  for (double yaw : {0.0, 1.0, 2.5, -2.0}) {
+    const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(15, 15, 5)), yaw);
+    EXPECT_EQ(roi->score(all, pose), csqmi->score(all, pose));
+    EXPECT_EQ(roi->score(none, pose), 0.0);
+    EXPECT_EQ(csqmi->score(all, pose), csqmi->score(none, pose));  // CSQMI ignores the ROI
+  }
+}
+
+TEST(Objectives, ViewpointOutsideTheMapThrows) {
+  const GridGeometry g = small_geometry();
+  const OccupancyGrid m(g);
+  for (const char* name : kAll) {
+    const auto obj = make(name, g);
+    EXPECT_THROW(obj->score(m, camera_pose_from_yaw({-0.1, 1, 1}, 0)), std::invalid_argument);
+    EXPECT_THROW(obj->score(m, camera_pose_from_yaw({1, 1, 3.0}, 0)), std::invalid_argument);
+    const std::vector<Eigen::Isometry3d> vps{camera_pose_from_yaw({1, 1, 1}, 0),
+                                             camera_pose_from_yaw({1, 10, 1}, 0)};
+    try {
+      score_viewpoints(*obj, m, vps);
+      ADD_FAILURE() << "no throw";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("(1, 10, 1)"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Objectives, FactoryRejectsUnknownNamesAndBadParams) {
+  const GridGeometry g = small_geometry();
+  try {
+    make("entropy", g);
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'entropy'"), std::string::npos) << e.what();
+  }
+  ObjectiveParams p;
+  p.alpha_roi = -0.1;
+  EXPECT_THROW(make("oavi", g, p), std::invalid_argument);
+  for (const char* name : kAll) EXPECT_EQ(make(name, g)->name(), name);
+}
+
+TEST(Objectives, PlanarMapUsesTheFan) {
+  const GridGeometry g = GridGeometry::Planar({0, 0}, {3, 3}, 0.1);
+  const OccupancyGrid m(g);
+  ObjectiveParams p;
+  p.max_range = 1.0;
+  p.planar_beams = 16;
+  const RayPattern r = viewpoint_ray_pattern(p, DepthCamera::D455(1.0, 2), g);
+  EXPECT_EQ(r.directions.size(), 16u);
+  Eigen::Isometry3d vp = Eigen::Isometry3d::Identity();
+  vp.translation() = g.center(CellIndex(15, 15, 0));
+  // Omnidirectional: the orientation does not matter.
+  const auto obj = make("oavi", g, p);
+  Eigen::Isometry3d turned = camera_pose_from_yaw(vp.translation(), 0.7);
+  EXPECT_EQ(obj->score(m, vp), obj->score(m, turned));
+  EXPECT_GT(obj->score(m, vp), 0.0);
+}
+
+TEST(ScoreViewpoints, SameResultForOneAndManyThreads) {
+  const GridGeometry g = GridGeometry({0, 0, 0}, {12, 12, 4}, 0.3);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  OccupancyGrid m(g);
+  for (int64_t i = 0; i < m.num_cells(); ++i) {
+    if (u(rng) < 0.4) m.set_log_odds(i, float(4 * u(rng) - 2));
+    if (u(rng) < 0.5) m.set_roi(i, true);
+    if (u(rng) < 0.3) m.lower_distance(i, float(6 * u(rng)));
+  }
+  std::vector<Eigen::Isometry3d> vps;
+  for (int k = 0; k < 40; ++k) {
+    vps.push_back(camera_pose_from_yaw({0.5 + 11 * u(rng), 0.5 + 11 * u(rng), 0.5 + 3 * u(rng)},
+                                       6.28 * u(rng)));
+  }
+  for (const char* name : kAll) {
+    const auto obj = make(name, g);
+    std::vector<double> one, many;
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+      one = score_viewpoints(*obj, m, vps);
+    }
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 8);
+      many = score_viewpoints(*obj, m, vps);
+    }
+    ASSERT_EQ(one.size(), vps.size());
+    for (size_t i = 0; i < vps.size(); ++i) {
+      EXPECT_EQ(one[i], many[i]) << name << " " << i;
+      EXPECT_EQ(one[i], obj->score(m, vps[i])) << name << " " << i;
+    }
+  }
+}
+
+TEST(Evaluate, MatchesTheSingleObjectives) {
+  const GridGeometry g = small_geometry();
+  OccupancyGrid m(g);
+  for (int64_t i = 0; i < m.num_cells(); i += 2) m.set_roi(i, true);
+  for (int64_t i = 0; i < m.num_cells(); i += 7) m.set_log_odds(i, 1.5f);
+  ObjectiveParams p;
+  const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(5, 15, 5)), 0.2);
+  const ViewpointEvaluation ev =
+      evaluate_viewpoint(m, pose, viewpoint_ray_pattern(p, DepthCamera::D455(5.0, 2), g), p);
+  EXPECT_EQ(ev.csqmi, make("csqmi", g)->score(m, pose));
+  EXPECT_EQ(ev.roi_csqmi, make("roi_csqmi", g)->score(m, pose));
+  EXPECT_EQ(ev.oavi.oavi, make("oavi", g)->score(m, pose));
+  EXPECT_GT(ev.oavi.uncertainty, 0.0);
+  EXPECT_GT(ev.oavi.roi, 0.0);
+  EXPECT_GT(ev.oavi.proximity, 0.0);
+}
+
+}  // namespace
+}  // namespace coexplore

@@ -1,0 +1,80 @@
+// ObjectiveParams defaults, validation and the strict YAML section.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+
+#include "coexplore/objective/params.h"
+
+namespace coexplore {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+TEST(ObjectiveParams, TableIDefaults) {
+  const ObjectiveParams p;
+  EXPECT_EQ(p.alpha_roi, 0.10);
+  EXPECT_EQ(p.alpha_pa, 0.15);
+  EXPECT_EQ(p.max_range, 5.0);
+  EXPECT_DOUBLE_EQ(p.resolved_ray_spacing(0.3), 0.06);
+  EXPECT_NO_THROW(p.validate());
+}
+
+TEST(ObjectiveParams, ValidationNamesTheBadValue) {
+  ObjectiveParams p;
+  p.alpha_roi = -0.5;
+  EXPECT_NE(error_of([&] { p.validate(); }).find("alpha_roi must be finite and non-negative, got -0.5"),
+            std::string::npos);
+  p = {};
+  p.alpha_pa = -1;
+  EXPECT_NE(error_of([&] { p.validate(); }).find("alpha_pa"), std::string::npos);
+  p = {};
+  p.range_sigma = -0.1;
+  EXPECT_NE(error_of([&] { p.validate(); }).find("range_sigma must be positive, got -0.1"), std::string::npos);
+  p = {};
+  p.max_range = 0;
+  EXPECT_NE(error_of([&] { p.validate(); }).find("max_range"), std::string::npos);
+  p = {};
+  p.csqmi_band_sigmas = INFINITY;
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_NE(error_of([] { check_objective_name("csqmy"); }).find("unknown objective 'csqmy'"), std::string::npos);
+  EXPECT_NO_THROW(check_objective_name("roi_csqmi"));
+}
+
+TEST(ObjectiveParams, ParsesYamlSection) {
+  const YAML::Node n = YAML::Load(
+      "alpha_roi: 0.2\nalpha_pa: 0.05\nrange_sigma: 0.05\ncsqmi_band_sigmas: .inf\n"
+      "ray_spacing: 0.04\nmax_range: 2\nplanar_beams: 90\n");
+  const ObjectiveParams p = parse_objective_params(n);
+  EXPECT_EQ(p.alpha_roi, 0.2);
+  EXPECT_EQ(p.alpha_pa, 0.05);
+  EXPECT_EQ(p.range_sigma, 0.05);
+  EXPECT_TRUE(std::isinf(p.csqmi_band_sigmas));
+  EXPECT_EQ(p.ray_spacing, 0.04);
+  EXPECT_EQ(p.max_range, 2.0);
+  EXPECT_EQ(p.planar_beams, 90);
+  // Missing section: defaults; a partial section keeps the other defaults.
+  EXPECT_EQ(parse_objective_params(YAML::Node()).alpha_pa, 0.15);
+  EXPECT_EQ(parse_objective_params(YAML::Load("alpha_pa: 0.3")).alpha_roi, 0.10);
+}
+
+TEST(ObjectiveParams, YamlErrorsNameTheKeyOrValue) {
+  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("alpha_ro: 0.2")); }).find("'objective.alpha_ro'"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("alpha_roi: lots")); }).find("'lots'"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("range_sigma: -1")); }).find("got -1"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("[1, 2]")); }).find("must be a map"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace coexplore
