@@ -1,0 +1,28 @@
+#pragma once
+// Reading meshes with Assimp and writing them (and other files) atomically.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "coexplore/sim/triangle_mesh.h"
+
+namespace coexplore {
+
+/// Reads every mesh of a file Assimp understands (OBJ, PLY, STL, glTF, ...),
+/// node transforms applied, polygons triangulated, scaled by `scale`. Throws
+/// std::runtime_error naming the file if it cannot be read, and
+/// std::invalid_argument if it holds no triangles.
+TriangleMesh load_mesh(const std::filesystem::path& path, double scale = 1.0);
+
+namespace sim_detail {
+/// Writes `bytes` to `path` via a temporary in the same folder and a rename,
+/// so a reader never sees a partial file. Throws std::runtime_error on failure.
+/// (Local to sim until io/atomic_file.h is built; same contract.)
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+}  // namespace sim_detail
+
+/// The mesh as a binary little-endian PLY (float vertices, int face lists).
+std::string mesh_to_ply(const TriangleMesh& mesh);
+
+}  // namespace coexplore

@@ -1,0 +1,110 @@
+#include "coexplore/sim/simulated_camera.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+namespace coexplore {
+
+void SimCameraOptions::validate() const {
+  if (!(noise_stddev >= 0 && std::isfinite(noise_stddev))) {
+    throw std::invalid_argument(fmt::format("range noise must be >= 0, got {}", noise_stddev));
+  }
+  if (extra_downsample < 1) {
+    throw std::invalid_argument(fmt::format("extra downsampling must be >= 1, got {}", extra_downsample));
+  }
+}
+
+SimulatedCamera::SimulatedCamera(const DepthCamera& camera, SimCameraOptions options)
+    : camera_(camera), options_(options) {
+  options_.validate();
+  const int step = camera_.downsample() * options_.extra_downsample;
+  const Intrinsics& k = camera_.intrinsics();
+  for (int v = 0; v < k.height; v += step) {
+    for (int u = 0; u < k.width; u += step) {
+      // Same construction as DepthCamera::unit_rays(), so both agree bit for bit.
+      rays_.push_back(camera_.back_project(u, v, 1.0).normalized().cast<float>());
+      pixels_.emplace_back(u, v);
+    }
+  }
+}
+
+void SimulatedCamera::cast(const RayScene& scene, const Eigen::Isometry3d& pose, uint64_t seed,
+                           std::vector<float>& range, std::vector<Eigen::Vector3f>& dirs) const {
+  const size_t n = rays_.size();
+  const Eigen::Matrix3f r = pose.linear().cast<float>();
+  const Eigen::Vector3f origin = pose.translation().cast<float>();
+  dirs.resize(n);
+  for (size_t i = 0; i < n; ++i) dirs[i] = r * rays_[i];
+  range.resize(n);
+  const double sigma = options_.noise_stddev;
+  // Cast a little past max range so that noise can bring a return back inside.
+  const float tfar = static_cast<float>(camera_.max_range() + 6.0 * sigma);
+  scene.cast_from(origin, dirs, 0.0f, tfar, range, options_.batch_mode);
+  if (sigma > 0) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, sigma);
+    for (size_t i = 0; i < n; ++i) {
+      const double e = noise(rng);  // drawn for every ray: the stream never depends on hits
+      if (!std::isfinite(range[i])) continue;
+      const double cos_z = rays_[i].z();  // range -> z-depth factor
+      const double z = range[i] * cos_z + e;
+      range[i] = z > 0 ? static_cast<float>(z / cos_z) : 0.0f;
+    }
+  }
+}
+
+void SimulatedCamera::capture(const RayScene& scene, const Eigen::Isometry3d& pose, uint64_t seed,
+                              std::vector<Eigen::Vector3f>& out, CaptureStats* stats) const {
+  thread_local std::vector<float> range;
+  thread_local std::vector<Eigen::Vector3f> dirs;
+  cast(scene, pose, seed, range, dirs);
+  out.clear();
+  out.reserve(rays_.size());
+  CaptureStats s;
+  s.rays = static_cast<int64_t>(rays_.size());
+  const Eigen::Vector3f origin = pose.translation().cast<float>();
+  const float min_r = static_cast<float>(camera_.min_range());
+  const float max_r = static_cast<float>(camera_.max_range());
+  const float beyond = static_cast<float>(camera_.max_range() * 1.01 + 1e-3);
+  for (size_t i = 0; i < rays_.size(); ++i) {
+    const float t = range[i];
+    if (t < min_r) {
+      ++s.too_close;
+    } else if (t <= max_r) {
+      ++s.returns;
+      out.push_back(origin + dirs[i] * t);
+    } else {
+      ++s.no_return;
+      if (options_.no_return == NoReturnPolicy::kMaxRange) out.push_back(origin + dirs[i] * beyond);
+    }
+  }
+  if (stats) *stats = s;
+}
+
+std::vector<Eigen::Vector3f> SimulatedCamera::capture(const RayScene& scene, const Eigen::Isometry3d& pose,
+                                                      uint64_t seed, CaptureStats* stats) const {
+  std::vector<Eigen::Vector3f> out;
+  capture(scene, pose, seed, out, stats);
+  return out;
+}
+
+DepthImage SimulatedCamera::render_depth(const RayScene& scene, const Eigen::Isometry3d& pose,
+                                         uint64_t seed) const {
+  std::vector<float> range;
+  std::vector<Eigen::Vector3f> dirs;
+  cast(scene, pose, seed, range, dirs);
+  const Intrinsics& k = camera_.intrinsics();
+  DepthImage img{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height, 0.0f)};
+  for (size_t i = 0; i < rays_.size(); ++i) {
+    const float t = range[i];
+    if (!(t <= camera_.max_range())) continue;  // no return
+    img.depth[static_cast<size_t>(pixels_[i].y()) * k.width + pixels_[i].x()] = t * rays_[i].z();
+  }
+  return img;
+}
+
+}  // namespace coexplore

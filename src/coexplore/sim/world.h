@@ -1,0 +1,74 @@
+#pragma once
+// Ground-truth worlds: a triangle mesh, the map box, the human's pose and the
+// robot's start region. Built-in: the paper's four simulation environments and
+// its hardware arena; any Assimp-readable mesh can be one through a YAML file.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "coexplore/sim/triangle_mesh.h"
+
+namespace coexplore {
+
+/// One environment of a trial.
+struct World {
+  std::string name;
+  std::string description;
+  TriangleMesh mesh;
+  Eigen::AlignedBox3d box;      ///< the map box (min, max)
+  double resolution = 0.3;      ///< suggested grid resolution
+  /// The human's head camera, world-from-camera (camera z forward, y down).
+  Eigen::Isometry3d human_pose = Eigen::Isometry3d::Identity();
+  /// Where the robot may start: 4 x 4 m around the human (clipped to the box
+  /// shrunk by 0.5 m), flat at z = start_height.
+  Eigen::AlignedBox3d robot_start_box;
+  double start_height = 0.0;    ///< the human's camera height
+  double human_range = 10.0;    ///< suggested human sensor range (Table I)
+  double human_fov_fraction = 0.4;  ///< suggested central FoV fraction (Table I)
+
+  Eigen::Vector3d human_position() const { return human_pose.translation(); }
+  /// Heading of the human's optical axis about world z (rad).
+  double human_yaw() const;
+  /// Throws std::invalid_argument naming the problem: empty mesh, empty box,
+  /// human outside the box, non-positive resolution.
+  void validate() const;
+};
+
+/// The built-in environment names, in a fixed order.
+const std::vector<std::string>& builtin_world_names();
+
+/// A built-in world by name: single_wall, two_walls, multiple_obstacles, cave,
+/// arena; "cave:SEED" generates the cave with another seed. Throws
+/// std::invalid_argument for an unknown name.
+World make_builtin_world(const std::string& name);
+
+/// The cave generated from `seed` (the built-in "cave" uses seed 1).
+World make_cave_world(uint64_t seed);
+
+/// Reads a world from YAML (strict keys; the mesh path is relative to the YAML):
+///
+///     name: my_room                  # optional, default: the file's stem
+///     mesh: room.obj                 # any format Assimp reads
+///     mesh_scale: 1.0                # optional
+///     box: {min: [0, 0, 0], max: [30, 30, 10]}
+///     resolution: 0.3                # optional
+///     human:
+///       position: [15, 5, 1.7]
+///       yaw: 1.5708                  # heading about z (rad), or
+///       # quaternion: [w, x, y, z]   # body orientation (x forward, z up)
+///     human_range: 10                # optional
+///     human_fov_fraction: 0.4        # optional
+///
+/// Throws std::runtime_error / std::invalid_argument with a one-line message.
+World load_world_yaml(const std::string& path);
+
+/// A built-in name first, otherwise a YAML path. Unknown names -> std::invalid_argument.
+World load_world(const std::string& name_or_yaml_path);
+
+/// The robot start box for a human position: +-2 m in x and y, clipped to the
+/// map box shrunk by 0.5 m, flat at the human's height.
+Eigen::AlignedBox3d robot_start_box_around(const Eigen::Vector3d& human, const Eigen::AlignedBox3d& box);
+
+}  // namespace coexplore
