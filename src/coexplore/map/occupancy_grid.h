@@ -68,6 +68,8 @@ class OccupancyGrid {
   const float* log_odds_data() const { return log_odds_.data(); }
   const uint8_t* flags_data() const { return flags_.data(); }
   const float* distance_data() const { return distance_.data(); }
+  /// Writable distances for the integrator's hot loop (only ever lowered; not part of the entropy).
+  float* distance_data_mut() { return distance_.data(); }
 
  private:
   GridGeometry geom_;

@@ -1,12 +1,68 @@
 #include "coexplore/map/scan_integrator.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <fmt/format.h>
 #include <stdexcept>
 
 #include "coexplore/map/voxel_traversal.h"
 
 namespace coexplore {
+namespace {
+
+// traverse_segment specialised to a segment with both ends inside the grid:
+// the same arithmetic and tie-breaking (so the same cells in the same order),
+// but no clipping and no bounds checks, since every cell lies between the two
+// end cells. Each axis steps exactly |last - first| times. The visitor gets
+// the linear index and the cell's integer offset from `ref`.
+template <class F>
+inline void walk_inside(const GridGeometry& g, const Eigen::Vector3d& start, const Eigen::Vector3d& end,
+                        const CellIndex& ref, F&& f) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d d = end - start;
+  const CellIndex c = g.cell_of(start);
+  const CellIndex last = g.cell_of(end);
+  const double res = g.resolution();
+  const auto strides = g.strides();
+  double t_max[3], t_delta[3];
+  int64_t idx_step[3];
+  int off[3], step[3], left[3];
+  int remaining = 0;
+  for (int a = 0; a < 3; ++a) {
+    off[a] = c[a] - ref[a];
+    left[a] = std::abs(last[a] - c[a]);
+    remaining += left[a];
+    if (d[a] > 0.0) {
+      step[a] = 1;
+      t_max[a] = (g.min()[a] + (c[a] + 1) * res - start[a]) / d[a];
+      t_delta[a] = res / d[a];
+    } else if (d[a] < 0.0) {
+      step[a] = -1;
+      t_max[a] = (g.min()[a] + c[a] * res - start[a]) / d[a];
+      t_delta[a] = -res / d[a];
+    } else {
+      step[a] = 0;
+      t_max[a] = kInf;
+      t_delta[a] = kInf;
+    }
+    if (left[a] == 0) t_max[a] = kInf;
+    idx_step[a] = step[a] * strides[a];
+  }
+  int64_t idx = g.linear(c);
+  f(idx, off);
+  for (; remaining > 0; --remaining) {
+    const int axis = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2)
+                                           : (t_max[1] < t_max[2] ? 1 : 2);
+    if (t_max[axis] == kInf) return;  // as traverse_segment (only for denormal directions)
+    idx += idx_step[axis];
+    off[axis] += step[axis];
+    t_max[axis] = --left[axis] == 0 ? kInf : t_max[axis] + t_delta[axis];
+    f(idx, static_cast<const int*>(off));
+  }
+}
+
+}  // namespace
 
 void ScanOptions::validate() const {
   model.validate();
@@ -18,7 +74,16 @@ void ScanOptions::validate() const {
   }
 }
 
-ScanIntegrator::ScanIntegrator(const GridGeometry& geometry) : mark_(geometry.num_cells(), 0) {}
+ScanIntegrator::ScanIntegrator(const GridGeometry& geometry) : mark_(geometry.num_cells(), 0) {
+  // res * |offset| for every integer offset inside the grid, indexed by the
+  // squared offset: the same double sqrt as computing it per cell.
+  const Eigen::Vector3d n = geometry.dims().cast<double>();
+  const auto max_d2 = static_cast<size_t>(n.squaredNorm());
+  dist_table_.resize(max_d2 + 1);
+  for (size_t k = 0; k <= max_d2; ++k) {
+    dist_table_[k] = static_cast<float>(geometry.resolution() * std::sqrt(static_cast<double>(k)));
+  }
+}
 
 bool ScanIntegrator::begin_scan() {
   if (++scan_ >= (1u << 31)) {  // wrap: forget old marks
@@ -79,7 +144,6 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
   // "every visited cell but the last" is exactly OctoMap's computeRayKeys set.
   // The end cell of a hit ray carries this scan's hit mark and is skipped by
   // the mark test; the end cell of a truncated ray is skipped by index.
-  const double res = g.resolution();
   const bool dist = options.update_distance;
   int64_t missed = 0;
   auto miss = [&](int64_t idx) {
@@ -89,6 +153,13 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
       ++missed;
     }
   };
+  const float* table = dist_table_.data();
+  float* distance = grid.distance_data_mut();
+  auto lower_at = [&](int64_t idx, int d2) {
+    const float dd = table[d2];
+    if (dd < distance[idx]) distance[idx] = dd;
+  };
+  const bool origin_inside = g.contains(origin);
   for (size_t k = 0; k < points.size(); ++k) {
     if (hit_cell_[k] == -2) continue;
     const Eigen::Vector3d p = points[k].cast<double>();
@@ -97,31 +168,48 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
     const int64_t hit = hit_cell_[k];
     if (hit >= 0) {
       const CellIndex hc = g.cell_of(p);
-      auto lower = [&](const CellIndex& c, int64_t idx) {
-        grid.lower_distance(idx, static_cast<float>(res * (c - hc).cast<double>().norm()));
-      };
-      traverse_segment(g, origin, p, [&](const CellIndex& c, int64_t idx, double, double) {
-        miss(idx);
-        if (dist) lower(c, idx);
-        return true;
-      });
+      if (origin_inside) {
+        walk_inside(g, origin, p, hc, [&](int64_t idx, const int* o) {
+          miss(idx);
+          if (dist) lower_at(idx, o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+        });
+      } else {
+        traverse_segment(g, origin, p, [&](const CellIndex& c, int64_t idx, double, double) {
+          miss(idx);
+          if (dist) lower_at(idx, static_cast<int>((c - hc).squaredNorm()));
+          return true;
+        });
+      }
       if (dist && range > 0.0) {
         // Eq. 1 behind the hit: extend the ray by distance_max.
         const Eigen::Vector3d end = p + ray * (options.distance_max / range);
-        traverse_segment(g, p, end, [&](const CellIndex& c, int64_t idx, double, double) {
-          lower(c, idx);
-          return true;
-        });
+        if (g.contains(end)) {
+          walk_inside(g, p, end, hc, [&](int64_t idx, const int* o) {
+            lower_at(idx, o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+          });
+        } else {
+          traverse_segment(g, p, end, [&](const CellIndex& c, int64_t idx, double, double) {
+            lower_at(idx, static_cast<int>((c - hc).squaredNorm()));
+            return true;
+          });
+        }
       }
     } else {
       // No return (or a return outside the map): clear up to the truncated end,
       // leaving the cell that holds the truncated end point itself.
       const Eigen::Vector3d end = range > max_range ? Eigen::Vector3d(origin + ray * (max_range / range)) : p;
-      const int64_t end_idx = g.contains(end) ? g.linear(g.cell_of(end)) : -1;
-      traverse_segment(g, origin, end, [&](const CellIndex&, int64_t idx, double, double) {
-        if (idx != end_idx) miss(idx);
-        return true;
-      });
+      const bool end_inside = g.contains(end);
+      const int64_t end_idx = end_inside ? g.linear(g.cell_of(end)) : -1;
+      if (origin_inside && end_inside) {
+        walk_inside(g, origin, end, CellIndex::Zero(), [&](int64_t idx, const int*) {
+          if (idx != end_idx) miss(idx);
+        });
+      } else {
+        traverse_segment(g, origin, end, [&](const CellIndex&, int64_t idx, double, double) {
+          if (idx != end_idx) miss(idx);
+          return true;
+        });
+      }
     }
   }
   report.cells_missed = missed;

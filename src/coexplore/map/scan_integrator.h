@@ -54,6 +54,7 @@ class ScanIntegrator {
   bool begin_scan();
   std::vector<uint32_t> mark_;  // (scan id << 1) | is_hit for cells touched this scan
   std::vector<int64_t> hit_cell_;
+  std::vector<float> dist_table_;  // res * sqrt(k) for squared integer offsets k
   uint32_t scan_ = 0;
 };
 
