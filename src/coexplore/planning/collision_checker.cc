@@ -1,0 +1,169 @@
+#include "coexplore/planning/collision_checker.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace coexplore {
+
+void CollisionConfig::validate() const {
+  if (!(robot_radius > 0.0) || !std::isfinite(robot_radius))
+    throw std::invalid_argument(
+        fmt::format("collision.robot_radius must be positive, got {}", robot_radius));
+}
+
+const char* to_string(CollisionReason reason) {
+  switch (reason) {
+    case CollisionReason::kNone: return "none";
+    case CollisionReason::kOccupied: return "occupied";
+    case CollisionReason::kUnknown: return "unknown";
+    case CollisionReason::kOutOfBounds: return "out_of_bounds";
+    case CollisionReason::kVerticalInPlanarMap: return "vertical_in_planar_map";
+  }
+  return "?";
+}
+
+CollisionChecker::CollisionChecker(const GridGeometry& geometry, const CollisionConfig& config)
+    : geom_(geometry), config_(config) {
+  config_.validate();
+  const double res = geom_.resolution();
+  const double r = config_.robot_radius;
+  // A centre anywhere in cell 0 is at least (|d| - 1) * res from cell d along
+  // each axis, so these offsets are all the cells the sphere can touch.
+  const int k = static_cast<int>(std::ceil(r / res)) + 1;
+  const int kz = geom_.is_planar() ? 0 : k;
+  const auto strides = geom_.strides();
+  for (int dz = -kz; dz <= kz; ++dz)
+    for (int dy = -k; dy <= k; ++dy)
+      for (int dx = -k; dx <= k; ++dx) {
+        double g2 = 0.0;
+        for (int d : {dx, dy, dz}) {
+          const double gap = std::max(0, std::abs(d) - 1) * res;
+          g2 += gap * gap;
+        }
+        if (g2 > r * r) continue;
+        stencil_.emplace_back(dx, dy, dz);
+        stencil_linear_.push_back(dx * strides[0] + dy * strides[1] + dz * strides[2]);
+        reach_ = std::max({reach_, std::abs(dx), std::abs(dy), std::abs(dz)});
+      }
+}
+
+double CollisionChecker::effective_spacing(double step) const {
+  return std::min(step, 0.5 * geom_.resolution());
+}
+
+double CollisionChecker::box_distance2(const Eigen::Vector3d& p, const CellIndex& c) const {
+  const double res = geom_.resolution();
+  const int axes = geom_.is_planar() ? 2 : 3;
+  double d2 = 0.0;
+  for (int a = 0; a < axes; ++a) {
+    const double lo = geom_.min()[a] + c[a] * res;
+    const double d = std::max({lo - p[a], 0.0, p[a] - (lo + res)});
+    d2 += d * d;
+  }
+  return d2;
+}
+
+std::vector<CellIndex> CollisionChecker::footprint(const Eigen::Vector3d& p) const {
+  CellIndex c = geom_.cell_of(p);
+  if (geom_.is_planar()) c.z() = 0;
+  const double r2 = config_.robot_radius * config_.robot_radius;
+  std::vector<CellIndex> out;
+  for (const CellIndex& d : stencil_)
+    if (box_distance2(p, c + d) <= r2) out.push_back(c + d);
+  return out;
+}
+
+void CollisionChecker::validate_start(const OccupancyGrid& map, const Eigen::Vector3d& p) const {
+  Eigen::Vector3d q = p;
+  if (geom_.is_planar()) q.z() = geom_.min().z() + 0.5 * geom_.resolution();
+  if (!p.allFinite() || !geom_.contains(q))
+    throw std::invalid_argument(fmt::format(
+        "start position ({}, {}, {}) is outside the map [{}, {}, {}]-[{}, {}, {}]", p.x(), p.y(),
+        p.z(), geom_.min().x(), geom_.min().y(), geom_.min().z(), geom_.max().x(), geom_.max().y(),
+        geom_.max().z()));
+  const CellIndex c = geom_.cell_of(q);
+  if (map.state(geom_.linear(c)) == CellState::kOccupied)
+    throw std::invalid_argument(fmt::format(
+        "start position ({}, {}, {}) is inside an obstacle: cell ({}, {}, {}) is occupied", p.x(),
+        p.y(), p.z(), c.x(), c.y(), c.z()));
+}
+
+CollisionResult CollisionChecker::check_samples(const OccupancyGrid& map,
+                                                std::span<const Eigen::Vector3d> samples,
+                                                std::span<const CellIndex> exempt) const {
+  const double r2 = config_.robot_radius * config_.robot_radius;
+  const bool unknown_blocks = config_.unknown == UnknownPolicy::kBlocked;
+  const float* lo = map.log_odds_data();
+  const uint8_t* fl = map.flags_data();
+  const CellIndex& dims = geom_.dims();
+  const bool planar = geom_.is_planar();
+  auto is_exempt = [&](const CellIndex& c) {
+    return std::find(exempt.begin(), exempt.end(), c) != exempt.end();
+  };
+  CollisionResult res;
+  for (size_t s = 0; s < samples.size(); ++s) {
+    const Eigen::Vector3d& p = samples[s];
+    CellIndex c = geom_.cell_of(p);
+    if (planar) c.z() = 0;
+    // Away from the grid's faces every stencil cell is inside: skip the bounds checks.
+    const bool fast = c.x() >= reach_ && c.y() >= reach_ && c.x() < dims.x() - reach_ &&
+                      c.y() < dims.y() - reach_ &&
+                      (planar || (c.z() >= reach_ && c.z() < dims.z() - reach_));
+    const int64_t base = fast ? geom_.linear(c) : 0;
+    for (size_t k = 0; k < stencil_.size(); ++k) {
+      CollisionReason why = CollisionReason::kNone;
+      const CellIndex cell = c + stencil_[k];
+      int64_t i;
+      if (fast) {
+        i = base + stencil_linear_[k];
+      } else if (geom_.contains(cell)) {
+        i = geom_.linear(cell);
+      } else {
+        i = -1;
+        why = CollisionReason::kOutOfBounds;
+      }
+      if (i >= 0) {
+        if (!(fl[i] & OccupancyGrid::kObserved)) {
+          if (unknown_blocks) why = CollisionReason::kUnknown;
+        } else if (lo[i] >= 0.0f) {
+          why = CollisionReason::kOccupied;
+        }
+      }
+      if (why == CollisionReason::kNone) continue;
+      if (box_distance2(p, cell) > r2) continue;
+      if (is_exempt(cell)) continue;
+      res.reason = why;
+      res.sample = static_cast<int>(s);
+      res.cell = cell;
+      return res;
+    }
+  }
+  return res;
+}
+
+CollisionResult CollisionChecker::check(const OccupancyGrid& map, const MotionPrimitive& primitive,
+                                        double step) const {
+  if (!(map.geometry() == geom_))
+    throw std::invalid_argument("collision check: the map's geometry differs from the checker's");
+  const double spacing = effective_spacing(step);
+  if (geom_.is_planar() && (primitive.command().v_z != 0.0 || primitive.start().v_z != 0.0 ||
+                            primitive.start().a_z != 0.0)) {
+    CollisionResult r;
+    r.reason = CollisionReason::kVerticalInPlanarMap;
+    r.sample = 0;
+    r.time = 0.0;
+    return r;
+  }
+  const std::vector<double> times = primitive.sample_times(spacing);
+  const std::vector<Eigen::Vector3d> samples = primitive.sample_positions(spacing);
+  std::vector<CellIndex> exempt;
+  if (config_.start_footprint_free) exempt = footprint(primitive.start().position);
+  CollisionResult r = check_samples(map, samples, exempt);
+  if (!r.feasible()) r.time = times[r.sample];
+  return r;
+}
+
+}  // namespace coexplore

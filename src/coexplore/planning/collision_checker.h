@@ -1,0 +1,90 @@
+#pragma once
+// Collision checking of motion primitives against the occupancy grid: a
+// sphere of the robot's radius at samples no further apart than half a cell
+// must not touch an occupied cell, leave the map, or (by default) touch
+// unknown space. The cells the robot covers at the start count as free.
+
+#include <Eigen/Core>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coexplore/map/occupancy_grid.h"
+#include "coexplore/planning/motion_primitive.h"
+
+namespace coexplore {
+
+/// What unknown (never observed) cells are to the robot.
+enum class UnknownPolicy {
+  kBlocked,  ///< unknown space is never entered (default)
+  kFree,     ///< unknown space is flown through like free space
+};
+
+/// Parameters of the collision check.
+struct CollisionConfig {
+  double robot_radius = 0.3;                    ///< m, radius of the sphere around the robot
+  UnknownPolicy unknown = UnknownPolicy::kBlocked;
+  /// Cells the robot's sphere touches at the start of a primitive count as
+  /// free (the robot is there, so they cannot be solid; they are often unseen).
+  bool start_footprint_free = true;
+
+  /// Throws std::invalid_argument for a non-positive or non-finite radius.
+  void validate() const;
+};
+
+/// Why a primitive is (in)feasible.
+enum class CollisionReason { kNone, kOccupied, kUnknown, kOutOfBounds, kVerticalInPlanarMap };
+
+/// "none", "occupied", "unknown", "out_of_bounds", "vertical_in_planar_map".
+const char* to_string(CollisionReason reason);
+
+/// The outcome of checking one primitive: the first failing sample, if any.
+struct CollisionResult {
+  CollisionReason reason = CollisionReason::kNone;
+  int sample = -1;        ///< index of the first failing sample
+  double time = -1.0;     ///< s, its time along the primitive
+  CellIndex cell{0, 0, 0};  ///< the blocking cell (may be outside the grid for kOutOfBounds)
+  bool feasible() const { return reason == CollisionReason::kNone; }
+};
+
+/// Checks spheres and primitives against one grid geometry. The stencil of
+/// cell offsets that a sphere centred anywhere in a cell can touch is
+/// precomputed; each candidate cell is first tested for being blocked (a flag
+/// and a log-odds read) and only blocked cells get the exact sphere-box test.
+class CollisionChecker {
+ public:
+  /// Validates the config.
+  CollisionChecker(const GridGeometry& geometry, const CollisionConfig& config);
+
+  const CollisionConfig& config() const { return config_; }
+  const GridGeometry& geometry() const { return geom_; }
+  /// Offsets (relative to the cell holding the centre) the sphere may touch.
+  const std::vector<CellIndex>& stencil() const { return stencil_; }
+
+  /// Sample spacing actually used for a requested step: min(step, res / 2).
+  double effective_spacing(double step) const;
+  /// The cells (possibly outside the grid) whose box the sphere at p touches.
+  std::vector<CellIndex> footprint(const Eigen::Vector3d& p) const;
+  /// Throws std::invalid_argument when p is outside the map or in an occupied cell.
+  void validate_start(const OccupancyGrid& map, const Eigen::Vector3d& p) const;
+
+  /// Checks the sphere at each sample in order; cells in `exempt` count as free.
+  CollisionResult check_samples(const OccupancyGrid& map, std::span<const Eigen::Vector3d> samples,
+                                std::span<const CellIndex> exempt) const;
+  /// Checks a primitive sampled at effective_spacing(step); the footprint at
+  /// its start is exempt when config().start_footprint_free. In a planar grid
+  /// any vertical motion is infeasible and z is ignored.
+  CollisionResult check(const OccupancyGrid& map, const MotionPrimitive& primitive, double step) const;
+
+ private:
+  // Squared distance from p to the box of cell c (in-plane only for planar grids).
+  double box_distance2(const Eigen::Vector3d& p, const CellIndex& c) const;
+
+  GridGeometry geom_;
+  CollisionConfig config_;
+  std::vector<CellIndex> stencil_;
+  std::vector<int64_t> stencil_linear_;  // linear-index deltas of stencil_
+  int reach_ = 0;                        // max |offset| along any axis
+};
+
+}  // namespace coexplore

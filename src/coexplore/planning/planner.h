@@ -1,0 +1,102 @@
+#pragma once
+// The receding-horizon planner: generate the forward-arc primitives from the
+// current state, check them against the map, score the end viewpoint of each
+// feasible one with an objective and pick the best (paper section III-D).
+
+#include <limits>
+#include <vector>
+
+#include "coexplore/map/occupancy_grid.h"
+#include "coexplore/objective/objective.h"
+#include "coexplore/planning/collision_checker.h"
+#include "coexplore/planning/primitive_library.h"
+
+namespace coexplore {
+
+/// Everything the planner is configured with.
+struct PlannerConfig {
+  PrimitiveLibraryConfig primitives = PrimitiveLibraryConfig::PaperSim();
+  CollisionConfig collision;
+  double planning_rate_hz = 1.0;   ///< Hz; the robot flies 1/rate s of the chosen primitive
+  double mapping_rate_hz = 10.0;   ///< Hz; depth frames integrated per second (used by the simulator)
+  /// A forward primitive is informative only when its score exceeds this.
+  double min_informative_score = 0.0;
+
+  double planning_period() const { return 1.0 / planning_rate_hz; }
+  double mapping_period() const { return 1.0 / mapping_rate_hz; }
+  /// Throws std::invalid_argument naming the bad value: non-positive rates, a
+  /// planning period longer than the primitive duration (the robot would fly
+  /// past the checked part), a non-finite threshold, or a bad sub-config.
+  void validate() const;
+  /// Table I simulation / hardware settings.
+  static PlannerConfig PaperSim();
+  static PlannerConfig PaperHw();
+};
+
+/// How the chosen primitive was arrived at.
+enum class PlanOutcome {
+  kBest,           ///< the best-scoring feasible forward primitive, score > threshold
+  kFallbackTurn,   ///< no informative feasible forward primitive: turn in place
+  kFallbackHover,  ///< nor a feasible turn: hover (brake and hold)
+  kNoSafeMotion,   ///< not even hovering passes the check; hover is returned anyway
+};
+
+/// "best", "fallback_turn", "fallback_hover", "no_safe_motion".
+const char* to_string(PlanOutcome outcome);
+
+/// One candidate's check and score.
+struct CandidateEvaluation {
+  MotionPrimitive primitive;
+  CollisionResult collision;
+  /// NaN when not scored (infeasible, or a fallback that was not needed).
+  double score = std::numeric_limits<double>::quiet_NaN();
+  bool feasible() const { return collision.feasible(); }
+  bool scored() const { return score == score; }
+};
+
+/// The result of one planning step.
+struct PlanResult {
+  /// The forward primitives in library order, then the two turn-in-place
+  /// primitives (the current turn direction first), then hover.
+  std::vector<CandidateEvaluation> candidates;
+  int num_forward = 0;
+  int chosen = -1;  ///< index into candidates
+  PlanOutcome outcome = PlanOutcome::kNoSafeMotion;
+  double planning_ms = 0.0;  ///< wall time of plan() (steady_clock)
+
+  const MotionPrimitive& chosen_primitive() const { return candidates[chosen].primitive; }
+  double chosen_score() const { return candidates[chosen].score; }
+  int num_feasible_forward() const;
+};
+
+/// Chooses primitives on maps of one geometry. Stateless between calls: the
+/// same map, state and objective always give the same choice.
+class Planner {
+ public:
+  /// Validates the config.
+  Planner(const GridGeometry& geometry, PlannerConfig config);
+
+  const PlannerConfig& config() const { return config_; }
+  const PrimitiveLibrary& library() const { return library_; }
+  const CollisionChecker& checker() const { return checker_; }
+
+  /// One planning step. Every forward primitive is checked; the feasible ones
+  /// are scored at their end viewpoint (camera_pose_from_yaw of the end
+  /// position and yaw), serially, in order. The highest score wins; among
+  /// equal scores the lowest index (strict > in library order). Fallback when
+  /// no feasible forward primitive scores above min_informative_score: the
+  /// feasible turn-in-place with the higher score (ties: the one continuing
+  /// the current turn direction, left at rest), else hover if it is feasible,
+  /// else hover flagged kNoSafeMotion. Throws std::invalid_argument for a
+  /// non-finite state, a start outside the map or in an occupied cell, or a map
+  /// of another geometry; std::runtime_error if the objective returns a
+  /// non-finite score.
+  PlanResult plan(const OccupancyGrid& map, const RobotState& state, const Objective& objective) const;
+
+ private:
+  PlannerConfig config_;
+  PrimitiveLibrary library_;
+  CollisionChecker checker_;
+};
+
+}  // namespace coexplore

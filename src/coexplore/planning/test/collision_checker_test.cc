@@ -1,0 +1,173 @@
+#include "coexplore/planning/collision_checker.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "coexplore/planning/primitive_library.h"
+#include "coexplore/planning/test/test_support.h"
+
+namespace coexplore {
+namespace {
+
+using testing::cell_box_distance2;
+using testing::fill_box;
+using testing::fill_free;
+
+// Brute force over every cell of the grid plus a ring of outside cells.
+CollisionReason brute_force(const OccupancyGrid& g, const Eigen::Vector3d& p, double r, bool unknown_blocks) {
+  const GridGeometry& geo = g.geometry();
+  for (int64_t i = 0; i < g.num_cells(); ++i) {
+    const CellState s = g.state(i);
+    const bool blocked = s == CellState::kOccupied || (unknown_blocks && s == CellState::kUnknown);
+    if (blocked && cell_box_distance2(geo, i, p) <= r * r)
+      return s == CellState::kOccupied ? CollisionReason::kOccupied : CollisionReason::kUnknown;
+  }
+  // Outside cells tile the space beyond each face: the sphere touches one
+  // exactly when it reaches the face.
+  for (int a = 0; a < (geo.is_planar() ? 2 : 3); ++a)
+    if (p[a] - geo.min()[a] <= r || geo.max()[a] - p[a] <= r) return CollisionReason::kOutOfBounds;
+  return CollisionReason::kNone;
+}
+
+TEST(CollisionChecker, MatchesBruteForceOnRandomMaps) {
+  std::mt19937_64 rng(7);
+  int blocked = 0, n = 0;
+  for (double radius : {0.1, 0.3, 0.45, 0.7}) {
+    for (bool planar : {false, true}) {
+      const GridGeometry geo = planar ? GridGeometry::Planar({0, 0}, {3, 3}, 0.3)
+                                      : GridGeometry({0, 0, 0}, {3, 3, 2.4}, 0.3);
+      OccupancyGrid g(geo);
+      std::uniform_real_distribution<double> u(0, 1);
+      for (int64_t i = 0; i < g.num_cells(); ++i) {
+        const double x = u(rng);
+        if (x < 0.03) g.set_log_odds(i, 2.0f);
+        else if (x < 0.06) continue;  // unknown
+        else g.set_log_odds(i, -2.0f);
+      }
+      for (bool unknown_blocks : {true, false}) {
+        CollisionConfig cfg;
+        cfg.robot_radius = radius;
+        cfg.unknown = unknown_blocks ? UnknownPolicy::kBlocked : UnknownPolicy::kFree;
+        const CollisionChecker chk(geo, cfg);
+        for (int k = 0; k < 400; ++k) {
+          Eigen::Vector3d p(u(rng) * 3, u(rng) * 3, planar ? 0.15 : u(rng) * 2.4);
+          const Eigen::Vector3d one[1] = {p};
+          const CollisionResult r = chk.check_samples(g, one, {});
+          const CollisionReason ref = brute_force(g, p, radius, unknown_blocks);
+          EXPECT_EQ(r.feasible(), ref == CollisionReason::kNone)
+              << "r=" << radius << " planar=" << planar << " p=" << p.transpose()
+              << " got " << to_string(r.reason) << " ref " << to_string(ref);
+          blocked += !r.feasible();
+          ++n;
+        }
+      }
+    }
+  }
+  EXPECT_GT(blocked, n / 10);
+  EXPECT_LT(blocked, n - n / 10);
+}
+
+TEST(CollisionChecker, SpacingIsAtMostHalfACell) {
+  const CollisionChecker chk(GridGeometry({0, 0, 0}, {3, 3, 3}, 0.3), {});
+  EXPECT_DOUBLE_EQ(chk.effective_spacing(1.0), 0.15);
+  EXPECT_DOUBLE_EQ(chk.effective_spacing(0.1), 0.1);
+}
+
+class WallFixture : public ::testing::Test {
+ protected:
+  WallFixture() : geo({0, 0, 0}, {9, 9, 3}, 0.3), g(geo) {
+    fill_free(g);
+    fill_box(g, {4.85, 0, 0}, {5.4, 9, 3}, testing::kOccLogOdds);  // wall at x in [4.8, 5.4)
+  }
+  GridGeometry geo;
+  OccupancyGrid g;
+};
+
+TEST_F(WallFixture, StraightIntoWallIsInfeasibleAwayIsFeasible) {
+  const CollisionChecker chk(geo, {});
+  const RobotState s = RobotState::At({3.75, 4.5, 1.5}, 0.0);
+  const MotionPrimitive into(s, {0.75, 0, 0}, 2.0, 0.0);  // ends at x = 5.25
+  const CollisionResult r = chk.check(g, into, 0.15);
+  EXPECT_EQ(r.reason, CollisionReason::kOccupied);
+  // The sample that fails is the first whose sphere reaches the wall face x = 4.8.
+  const RobotState fail = into.state_at(r.time);
+  EXPECT_GE(fail.position.x(), 4.8 - 0.3 - 1e-9);
+  EXPECT_LT(fail.position.x(), 4.8 - 0.3 + 0.15 + 1e-9);
+  const MotionPrimitive away(RobotState::At({3.75, 4.5, 1.5}, M_PI), {0.75, 0, 0}, 2.0, 0.0);
+  EXPECT_TRUE(chk.check(g, away, 0.15).feasible());
+}
+
+TEST_F(WallFixture, UnknownAheadFollowsPolicy) {
+  fill_box(g, {0, 0, 0}, {9, 9, 3}, testing::kFreeLogOdds);
+  OccupancyGrid fresh(geo);
+  fill_box(fresh, {0, 0, 0}, {4.5, 9, 3}, testing::kFreeLogOdds);  // unknown for x > 4.5
+  const MotionPrimitive p(RobotState::At({3.0, 4.5, 1.5}, 0.0), {0.75, 0, 0}, 2.0, 0.0);
+  CollisionConfig cfg;
+  EXPECT_EQ(CollisionChecker(geo, cfg).check(fresh, p, 0.15).reason, CollisionReason::kUnknown);
+  cfg.unknown = UnknownPolicy::kFree;
+  EXPECT_TRUE(CollisionChecker(geo, cfg).check(fresh, p, 0.15).feasible());
+}
+
+TEST_F(WallFixture, LeavingTheMapIsInfeasible) {
+  const CollisionChecker chk(geo, {});
+  const MotionPrimitive p(RobotState::At({3.0, 0.9, 1.5}, -M_PI / 2), {0.75, 0, 0}, 2.0, 0.0);
+  EXPECT_EQ(chk.check(g, p, 0.15).reason, CollisionReason::kOutOfBounds);
+  const MotionPrimitive up(RobotState::At({2.0, 4.5, 2.2}, 0), {0.3, 0.5, 0}, 2.0, 0.0);
+  EXPECT_EQ(chk.check(g, up, 0.15).reason, CollisionReason::kOutOfBounds);
+}
+
+TEST(CollisionChecker, StartFootprintCountsAsFree) {
+  const GridGeometry geo({0, 0, 0}, {6, 6, 3}, 0.3);
+  OccupancyGrid g(geo);
+  fill_free(g);
+  const Eigen::Vector3d p(3.0, 3.0, 1.5);  // on cell corners: touches 8 cells at r = 0.3 and more
+  // The robot's own cells were never observed (e.g. below the sensor's min range).
+  OccupancyGrid holes(geo);
+  for (int64_t i = 0; i < holes.num_cells(); ++i)
+    if (testing::cell_box_distance2(geo, i, p) > 0.3 * 0.3) holes.set_log_odds(i, -2.0f);
+  CollisionConfig cfg;
+  const CollisionChecker chk(geo, cfg);
+  const PrimitiveLibrary lib(PrimitiveLibraryConfig::PaperSim());
+  const RobotState s = RobotState::At(p, 0.0);
+  EXPECT_TRUE(chk.check(holes, lib.hover(s), 0.15).feasible());
+  EXPECT_TRUE(chk.check(holes, lib.turn_in_place(s)[0], 0.15).feasible());
+  EXPECT_GE(chk.footprint(p).size(), 8u);
+  cfg.start_footprint_free = false;
+  EXPECT_EQ(CollisionChecker(geo, cfg).check(holes, lib.hover(s), 0.15).reason, CollisionReason::kUnknown);
+}
+
+TEST(CollisionChecker, StartValidation) {
+  const GridGeometry geo({0, 0, 0}, {6, 6, 3}, 0.3);
+  OccupancyGrid g(geo);
+  fill_free(g);
+  fill_box(g, {1, 1, 1}, {1.3, 1.3, 1.3}, testing::kOccLogOdds);
+  const CollisionChecker chk(geo, {});
+  EXPECT_NO_THROW(chk.validate_start(g, {3, 3, 1.5}));
+  EXPECT_THROW(chk.validate_start(g, {-0.1, 3, 1.5}), std::invalid_argument);
+  EXPECT_THROW(chk.validate_start(g, {3, 3, 3.0}), std::invalid_argument);
+  EXPECT_THROW(chk.validate_start(g, {NAN, 3, 1.5}), std::invalid_argument);
+  try {
+    chk.validate_start(g, {1.05, 1.05, 1.05});
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("obstacle"), std::string::npos) << e.what();
+  }
+  CollisionConfig bad;
+  bad.robot_radius = 0.0;
+  EXPECT_THROW(CollisionChecker(geo, bad), std::invalid_argument);
+}
+
+TEST(CollisionChecker, PlanarMapRejectsVerticalMotion) {
+  const GridGeometry geo = GridGeometry::Planar({0, 0}, {6, 6}, 0.3);
+  OccupancyGrid g(geo);
+  fill_free(g);
+  const CollisionChecker chk(geo, {});
+  const RobotState s = RobotState::At({3, 3, 0.15}, 0.0);
+  EXPECT_TRUE(chk.check(g, MotionPrimitive(s, {0.75, 0, 0.25}, 2, 0.5), 0.15).feasible());
+  EXPECT_EQ(chk.check(g, MotionPrimitive(s, {0.75, 0.25, 0}, 2, 0.5), 0.15).reason,
+            CollisionReason::kVerticalInPlanarMap);
+}
+
+}  // namespace
+}  // namespace coexplore

@@ -1,0 +1,95 @@
+#include "coexplore/planning/planning_yaml.h"
+
+#include <gtest/gtest.h>
+
+namespace coexplore {
+namespace {
+
+void expect_error_mentioning(const std::string& doc, const std::string& word) {
+  try {
+    planner_config_from_yaml_string(doc);
+    ADD_FAILURE() << "no exception for:\n" << doc;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlanningYaml, EmptySectionIsPaperSim) {
+  const PlannerConfig c = planner_config_from_yaml(YAML::Node());
+  EXPECT_EQ(c.primitives.num_forward(), 21u);
+  EXPECT_DOUBLE_EQ(c.planning_rate_hz, 1.0);
+}
+
+TEST(PlanningYaml, ReadsEveryKey) {
+  const PlannerConfig c = planner_config_from_yaml_string(R"(
+planning:
+  preset: paper_hw
+  planning_rate_hz: 2
+  mapping_rate_hz: 20
+  min_informative_score: 0.5
+  primitives:
+    v_max: 0.5
+    yaw_rates: [-0.2, 0, 0.2]
+    vertical_speeds: [0]
+    duration: 3
+    blend_time: 0.25
+    sample_step: 0.05
+    turn_yaw_rate: 0.4
+  collision:
+    robot_radius: 0.2
+    unknown: free
+    start_footprint_free: false
+)");
+  EXPECT_DOUBLE_EQ(c.planning_rate_hz, 2);
+  EXPECT_DOUBLE_EQ(c.mapping_rate_hz, 20);
+  EXPECT_DOUBLE_EQ(c.min_informative_score, 0.5);
+  EXPECT_DOUBLE_EQ(c.primitives.v_max, 0.5);
+  EXPECT_EQ(c.primitives.yaw_rates, (std::vector<double>{-0.2, 0, 0.2}));
+  EXPECT_EQ(c.primitives.vertical_speeds, (std::vector<double>{0}));
+  EXPECT_DOUBLE_EQ(c.primitives.duration, 3);
+  EXPECT_DOUBLE_EQ(c.primitives.blend_time, 0.25);
+  EXPECT_DOUBLE_EQ(c.primitives.sample_step, 0.05);
+  EXPECT_DOUBLE_EQ(c.primitives.turn_yaw_rate, 0.4);
+  EXPECT_DOUBLE_EQ(c.collision.robot_radius, 0.2);
+  EXPECT_EQ(c.collision.unknown, UnknownPolicy::kFree);
+  EXPECT_FALSE(c.collision.start_footprint_free);
+}
+
+TEST(PlanningYaml, PresetHwKeepsItsValues) {
+  const PlannerConfig c = planner_config_from_yaml_string("planning: {preset: paper_hw}");
+  EXPECT_EQ(c.primitives.num_forward(), 15u);
+  EXPECT_DOUBLE_EQ(c.primitives.v_max, 0.40);
+}
+
+TEST(PlanningYaml, RoundTrip) {
+  PlannerConfig c = PlannerConfig::PaperHw();
+  c.primitives.yaw_rates = {-0.1, 0.0, 0.1 / 3};
+  c.collision.unknown = UnknownPolicy::kFree;
+  c.planning_rate_hz = 1.5;
+  const PlannerConfig d = planner_config_from_yaml(YAML::Load(planner_config_to_yaml(c)));
+  EXPECT_EQ(d.primitives.yaw_rates, c.primitives.yaw_rates);
+  EXPECT_EQ(d.primitives.vertical_speeds, c.primitives.vertical_speeds);
+  EXPECT_EQ(d.primitives.v_max, c.primitives.v_max);
+  EXPECT_EQ(d.primitives.sample_step, c.primitives.sample_step);
+  EXPECT_EQ(d.collision.robot_radius, c.collision.robot_radius);
+  EXPECT_EQ(d.collision.unknown, c.collision.unknown);
+  EXPECT_EQ(d.planning_rate_hz, c.planning_rate_hz);
+}
+
+TEST(PlanningYaml, StrictKeysAndValues) {
+  expect_error_mentioning("planning: {planing_rate_hz: 1}", "planning.planing_rate_hz");
+  expect_error_mentioning("planning: {primitives: {vmax: 1}}", "planning.primitives.vmax");
+  expect_error_mentioning("planning: {collision: {radius: 1}}", "planning.collision.radius");
+  expect_error_mentioning("planning: {primitives: {v_max: fast}}", "planning.primitives.v_max");
+  expect_error_mentioning("planning: {primitives: {v_max: 0}}", "v_max");
+  expect_error_mentioning("planning: {primitives: {yaw_rates: []}}", "yaw_rates");
+  expect_error_mentioning("planning: {primitives: {duration: -1}}", "duration");
+  expect_error_mentioning("planning: {collision: {unknown: maybe}}", "maybe");
+  expect_error_mentioning("planning: {preset: paper_x}", "paper_x");
+  expect_error_mentioning("planning: {primitives: 3}", "planning.primitives");
+  expect_error_mentioning("other: {}", "planning");
+  expect_error_mentioning("planning: [", "YAML");
+}
+
+}  // namespace
+}  // namespace coexplore
