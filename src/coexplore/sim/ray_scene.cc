@@ -60,6 +60,8 @@ RayScene::RayScene(TriangleMesh mesh) : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice("threads=1");
   if (!impl_->device) throw std::runtime_error("embree: rtcNewDevice failed");
   impl_->scene = rtcNewScene(impl_->device);
+  // Robust mode keeps the triangle test watertight (no leaks through shared
+  // edges); it cost no measurable speed here.
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
   RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);

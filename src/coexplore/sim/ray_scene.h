@@ -15,8 +15,8 @@ namespace coexplore {
 /// How a batch of rays is handed to Embree. All give identical distances.
 enum class RayBatchMode {
   kSingle,    ///< rtcIntersect1 per ray
-  kStream,    ///< rtcIntersect1M over the batch, coherent context
-  kPacket16,  ///< rtcIntersect16 packets, coherent context (the default)
+  kStream,    ///< rtcIntersect1M over the batch, coherent context (the default: fastest measured)
+  kPacket16,  ///< rtcIntersect16 packets, coherent context
 };
 
 /// Embree device + committed scene of one triangle mesh (it keeps a copy).
@@ -40,7 +40,7 @@ class RayScene {
   /// writes each hit distance (or +infinity) to out[i]; out.size() must equal
   /// dirs.size().
   void cast_from(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> dirs, float tnear, float tfar,
-                 std::span<float> out, RayBatchMode mode = RayBatchMode::kPacket16) const;
+                 std::span<float> out, RayBatchMode mode = RayBatchMode::kStream) const;
 
   /// Exact distance from p to the mesh when it is at most `max_radius`,
   /// otherwise +infinity (BVH point query; triangle distances in double).

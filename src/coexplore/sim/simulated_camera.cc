@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -30,6 +31,16 @@ SimulatedCamera::SimulatedCamera(const DepthCamera& camera, SimCameraOptions opt
       pixels_.emplace_back(u, v);
     }
   }
+  const int cols = (k.width + step - 1) / step, rows = (k.height + step - 1) / step;
+  constexpr int kTile = 4;
+  cast_order_.reserve(rays_.size());
+  for (int tr = 0; tr < rows; tr += kTile) {
+    for (int tc = 0; tc < cols; tc += kTile) {
+      for (int r = tr; r < std::min(rows, tr + kTile); ++r) {
+        for (int c = tc; c < std::min(cols, tc + kTile); ++c) cast_order_.push_back(uint32_t(r * cols + c));
+      }
+    }
+  }
 }
 
 void SimulatedCamera::cast(const RayScene& scene, const Eigen::Isometry3d& pose, uint64_t seed,
@@ -37,13 +48,19 @@ void SimulatedCamera::cast(const RayScene& scene, const Eigen::Isometry3d& pose,
   const size_t n = rays_.size();
   const Eigen::Matrix3f r = pose.linear().cast<float>();
   const Eigen::Vector3f origin = pose.translation().cast<float>();
+  thread_local std::vector<Eigen::Vector3f> tiled_dirs;
+  thread_local std::vector<float> tiled_range;
+  tiled_dirs.resize(n);
+  tiled_range.resize(n);
   dirs.resize(n);
   for (size_t i = 0; i < n; ++i) dirs[i] = r * rays_[i];
-  range.resize(n);
+  for (size_t i = 0; i < n; ++i) tiled_dirs[i] = dirs[cast_order_[i]];
   const double sigma = options_.noise_stddev;
   // Cast a little past max range so that noise can bring a return back inside.
   const float tfar = static_cast<float>(camera_.max_range() + 6.0 * sigma);
-  scene.cast_from(origin, dirs, 0.0f, tfar, range, options_.batch_mode);
+  scene.cast_from(origin, tiled_dirs, 0.0f, tfar, tiled_range, options_.batch_mode);
+  range.resize(n);
+  for (size_t i = 0; i < n; ++i) range[cast_order_[i]] = tiled_range[i];
   if (sigma > 0) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> noise(0.0, sigma);

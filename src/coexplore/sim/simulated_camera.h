@@ -23,7 +23,7 @@ struct SimCameraOptions {
   /// Extra subsampling on top of the camera's downsampling (every e-th used
   /// column and row); 1 = the exact image path. A speed option for studies.
   int extra_downsample = 1;
-  RayBatchMode batch_mode = RayBatchMode::kPacket16;
+  RayBatchMode batch_mode = RayBatchMode::kStream;
 
   /// Throws std::invalid_argument naming the bad value.
   void validate() const;
@@ -73,6 +73,9 @@ class SimulatedCamera {
   SimCameraOptions options_;
   std::vector<Eigen::Vector3f> rays_;  // camera-frame unit rays of the cast pixels
   std::vector<Eigen::Vector2i> pixels_;
+  // Casting order: 4 x 4 pixel tiles, so that Embree's packets hold
+  // neighbouring rays; results are scattered back to row-major order.
+  std::vector<uint32_t> cast_order_;
 };
 
 }  // namespace coexplore
