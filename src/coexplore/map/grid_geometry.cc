@@ -48,16 +48,6 @@ bool GridGeometry::contains(const Eigen::Vector3d& p) const {
   return contains(cell_of(p));
 }
 
-CellIndex GridGeometry::cell_of(const Eigen::Vector3d& p) const {
-  // Clamped to a range that cannot overflow int for points far outside.
-  auto axis = [&](int a) {
-    const double q = std::floor((p[a] - min_[a]) / res_);
-    if (std::isnan(q)) return -1;
-    return static_cast<int>(std::clamp(q, -1.0e9, 1.0e9));
-  };
-  return {axis(0), axis(1), axis(2)};
-}
-
 CellIndex GridGeometry::cell(int64_t linear) const {
   const int64_t plane = int64_t(dims_.x()) * dims_.y();
   const int z = static_cast<int>(linear / plane);

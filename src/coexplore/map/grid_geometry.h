@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
 
 namespace coexplore {
@@ -42,7 +43,10 @@ class GridGeometry {
   }
   /// The cell holding p (floor convention: a point on a face belongs to the upper cell).
   /// Not clamped to the grid (only to +-1e9); check contains() on the result.
-  CellIndex cell_of(const Eigen::Vector3d& p) const;
+  /// Inline: it is on the integrator's per-ray path.
+  CellIndex cell_of(const Eigen::Vector3d& p) const {
+    return {axis_cell(p[0], 0), axis_cell(p[1], 1), axis_cell(p[2], 2)};
+  }
   Eigen::Vector3d center(const CellIndex& c) const {
     return min_ + (c.cast<double>().array() + 0.5).matrix() * res_;
   }
@@ -57,6 +61,12 @@ class GridGeometry {
   }
 
  private:
+  // floor((x - min) / res), clamped to +-1e9 so that far points cannot overflow int; NaN -> -1.
+  int axis_cell(double x, int a) const {
+    const double q = std::floor((x - min_[a]) / res_);
+    if (!(q == q)) return -1;
+    return static_cast<int>(q < -1.0e9 ? -1.0e9 : (q > 1.0e9 ? 1.0e9 : q));
+  }
   Eigen::Vector3d min_;
   double res_;
   CellIndex dims_;
