@@ -128,7 +128,7 @@ RgbImage render_top_down(const World& world, const RayScene& scene, double ppm, 
   const double len = std::max(1.0, 0.07 * std::max(ext.x(), ext.y()));
   cv.line(human.head<2>(), human.head<2>() + len * Eigen::Vector2d(std::cos(yaw), std::sin(yaw)), {30, 60, 230},
           3.0);
-  cv.dot(cv.to_px(human.head<2>()), std::max(4.0, 0.25 * ppm), {30, 60, 230});
+  cv.dot(cv.to_px(human.head<2>()), std::max(4.0, 0.009 * std::max(img.width, img.height)), {30, 60, 230});
   if (stats) *stats = st;
   return img;
 }

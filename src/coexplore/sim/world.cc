@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <set>
 #include <stdexcept>
 
 #include "coexplore/sensor/frames.h"
 #include "coexplore/sim/mesh_io.h"
+#include "coexplore/sim/ray_scene.h"
 
 namespace coexplore {
 
@@ -92,6 +94,29 @@ Eigen::AlignedBox3d robot_start_box_around(const Eigen::Vector3d& human, const E
   if (clipped.isEmpty()) clipped = Eigen::AlignedBox3d(human, human);  // degenerate boxes: start at the human
   clipped.min().z() = clipped.max().z() = human.z();
   return clipped;
+}
+
+Eigen::Vector3d sample_robot_start(const World& world, const RayScene& scene, double radius, uint64_t seed,
+                                   int max_tries) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d lo = world.robot_start_box.min(), size = world.robot_start_box.sizes();
+  const Eigen::Vector3d human = world.human_position();
+  for (int i = 0; i < max_tries; ++i) {
+    const double ux = u(rng), uy = u(rng);  // drawn in a fixed order: x, then y
+    const Eigen::Vector3d p = lo + Eigen::Vector3d(ux * size.x(), uy * size.y(), 0.0);
+    if (scene.sphere_contact(p, radius)) continue;
+    const Eigen::Vector3d d = p - human;
+    const double dist = d.norm();
+    if (dist > 1e-9 &&
+        scene.cast(human.cast<float>(), (d / dist).cast<float>(), 0.0f, static_cast<float>(dist)) <
+            std::numeric_limits<float>::infinity()) {
+      continue;  // hidden from the human: possibly inside an obstacle
+    }
+    return p;
+  }
+  throw std::runtime_error(fmt::format("world '{}': no collision-free robot start for radius {} in {} draws",
+                                       world.name, radius, max_tries));
 }
 
 World load_world_yaml(const std::string& path) {

@@ -67,6 +67,16 @@ World load_world_yaml(const std::string& path);
 /// A built-in name first, otherwise a YAML path. Unknown names -> std::invalid_argument.
 World load_world(const std::string& name_or_yaml_path);
 
+class RayScene;
+
+/// A robot start position drawn uniformly from the world's start box with
+/// std::mt19937_64(seed): the first draw whose sphere of `radius` is clear of
+/// the mesh and which the human can see (a clear segment from the human, so it
+/// is in free space, not inside an obstacle). Throws std::runtime_error if
+/// none of `max_tries` draws qualifies.
+Eigen::Vector3d sample_robot_start(const World& world, const RayScene& scene, double radius, uint64_t seed,
+                                   int max_tries = 10000);
+
 /// The robot start box for a human position: +-2 m in x and y, clipped to the
 /// map box shrunk by 0.5 m, flat at the human's height.
 Eigen::AlignedBox3d robot_start_box_around(const Eigen::Vector3d& human, const Eigen::AlignedBox3d& box);

@@ -124,6 +124,21 @@ TEST_P(BuiltinWorld, ValidClosedAndPlacedAsThePaperDescribes) {
   EXPECT_LT(hidden_fraction, 1.0);  // the human sees the near part
 }
 
+TEST_P(BuiltinWorld, RobotStartsAreFreeAndSeeded) {
+  const World w = load_world(GetParam());
+  const RayScene scene(w.mesh);
+  const double radius = GetParam() == "arena" ? 0.2 : 0.3;
+  for (uint64_t seed = 0; seed < 30; ++seed) {
+    const Eigen::Vector3d p = sample_robot_start(w, scene, radius, seed);
+    EXPECT_EQ(p, sample_robot_start(w, scene, radius, seed));
+    EXPECT_GE(scene.distance(p, 10.0), radius);
+    EXPECT_TRUE(w.robot_start_box.contains(p));
+    EXPECT_DOUBLE_EQ(p.z(), w.start_height);
+  }
+  EXPECT_NE(sample_robot_start(w, scene, radius, 1), sample_robot_start(w, scene, radius, 2));
+  EXPECT_THROW(sample_robot_start(w, scene, 50.0, 1, 20), std::runtime_error);
+}
+
 INSTANTIATE_TEST_SUITE_P(All, BuiltinWorld,
                          ::testing::Values("single_wall", "two_walls", "multiple_obstacles", "cave", "arena"));
 
