@@ -1,5 +1,9 @@
 #include "coexplore/objective/beam.h"
 
+#include "coexplore/objective/fast_exp.h"
+
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -46,16 +50,40 @@ double beam_csqmi(std::span<const double> o, std::span<const double> mu_in, doub
   // Off-diagonal pairs j < l, both orders at once; K relative to K(0) because
   // K(0) cancels between the three terms: I = log2(S1 * Qall * S2 / S3^2).
   const double inv4s2 = 1.0 / (4.0 * sigma * sigma);
-  const double cut = std::isfinite(band_sigmas) ? band_sigmas * sigma : std::numeric_limits<double>::infinity();
   double s2_off = 0.0, s3_off = 0.0;
-  for (size_t j = 0; j + 1 < n; ++j) {
-    const double pj = p[j], wj = w[j], mj = mu[j];
-    for (size_t l = j + 1; l < n; ++l) {
-      const double dx = mu[l] - mj;
-      if (dx > cut) break;
-      const double k = std::exp(-dx * dx * inv4s2);
-      s2_off += pj * p[l] * k;
-      s3_off += (pj * w[l] + p[l] * wj) * k;
+  if (band_sigmas * band_sigmas * 0.25 < detail::ExpTable::kMax) {  // band <= 8 sigma: argument < 16
+    const double cut = band_sigmas * sigma;
+    for (size_t j = 0; j + 1 < n; ++j) {
+      const double pj = p[j], wj = w[j], mj = mu[j];
+      for (size_t l = j + 1; l < n; ++l) {
+        const double dx = mu[l] - mj;
+        if (dx > cut) break;
+        const double k = detail::exp_neg_small(dx * dx * inv4s2);
+        s2_off += pj * p[l] * k;
+        s3_off += (pj * w[l] + p[l] * wj) * k;
+      }
+    }
+  } else if (std::isfinite(band_sigmas) && band_sigmas <= 50.0) {  // kernel argument <= 625
+    const double cut = band_sigmas * sigma;
+    for (size_t j = 0; j + 1 < n; ++j) {
+      const double pj = p[j], wj = w[j], mj = mu[j];
+      for (size_t l = j + 1; l < n; ++l) {
+        const double dx = mu[l] - mj;
+        if (dx > cut) break;
+        const double k = detail::exp_neg(dx * dx * inv4s2);
+        s2_off += pj * p[l] * k;
+        s3_off += (pj * w[l] + p[l] * wj) * k;
+      }
+    }
+  } else {  // band off: every pair, with the library exp
+    for (size_t j = 0; j + 1 < n; ++j) {
+      const double pj = p[j], wj = w[j], mj = mu[j];
+      for (size_t l = j + 1; l < n; ++l) {
+        const double dx = mu[l] - mj;
+        const double k = std::exp(-dx * dx * inv4s2);
+        s2_off += pj * p[l] * k;
+        s3_off += (pj * w[l] + p[l] * wj) * k;
+      }
     }
   }
   s2 += 2.0 * s2_off;

@@ -35,11 +35,14 @@ void check_viewpoint_inside(const OccupancyGrid& map, const Eigen::Vector3d& p) 
   }
 }
 
-ViewpointEvaluation evaluate_viewpoint(const OccupancyGrid& map, const Eigen::Isometry3d& pose,
-                                       const RayPattern& rays, const ObjectiveParams& params,
-                                       EvaluationMask mask) {
+namespace {
+
+// One instantiation per objective mix, so the per-cell loop carries no dead work.
+template <bool kCsqmi, bool kRoiCsqmi, bool kOavi>
+ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometry3d& pose,
+                                  const RayPattern& rays, const ObjectiveParams& params) {
+  constexpr EvaluationMask mask{kCsqmi, kRoiCsqmi, kOavi};
   const Eigen::Vector3d origin = pose.translation();
-  check_viewpoint_inside(map, origin);
   const GridGeometry& g = map.geometry();
   const Eigen::Matrix3d rot = pose.linear();
   const float* log_odds = map.log_odds_data();
@@ -50,18 +53,22 @@ ViewpointEvaluation evaluate_viewpoint(const OccupancyGrid& map, const Eigen::Is
   const double band = params.csqmi_band_sigmas;
 
   Scratch& s = thread_scratch();
+  const size_t cap = RayCaster::max_ray_cells(g, range);
+  if (s.cells.size() < cap) {
+    s.cells.resize(cap);
+    s.o.resize(cap);
+    s.mu.resize(cap);
+    s.o_roi.resize(cap);
+    s.mu_roi.resize(cap);
+    s.oavi.resize(cap);
+  }
+  const RayCaster caster(g, origin);
   ViewpointEvaluation ev;
   for (const Eigen::Vector3d& d_ray : rays.directions) {
     const Eigen::Vector3d dir = rays.world_frame ? d_ray : Eigen::Vector3d(rot * d_ray);
-    s.cells.clear();
-    cast_ray(g, origin, dir, range, s.cells);
-    const size_t n = s.cells.size();
+    const size_t n = caster.cast(dir, range, s.cells.data());
     if (n == 0) continue;
-    s.o.resize(n);
-    s.mu.resize(n);
-    s.o_roi.clear();
-    s.mu_roi.clear();
-    if (mask.oavi) s.oavi.resize(n);
+    size_t n_roi = 0;
     for (size_t i = 0; i < n; ++i) {
       const int64_t idx = s.cells[i].index;
       const uint8_t f = flags[idx];
@@ -69,24 +76,47 @@ ViewpointEvaluation evaluate_viewpoint(const OccupancyGrid& map, const Eigen::Is
       const double l = log_odds[idx];
       // An unknown cell has log-odds 0 exactly: skip the exponentials.
       const double o = observed ? probability_from_log_odds(l) : 0.5;
-      s.o[i] = o;
-      s.mu[i] = s.cells[i].mu;
+      if (mask.csqmi) {
+        s.o[i] = o;
+        s.mu[i] = s.cells[i].mu;
+      }
       if (mask.roi_csqmi && (f & OccupancyGrid::kRoi)) {
-        s.o_roi.push_back(o);
-        s.mu_roi.push_back(s.cells[i].mu);
+        s.o_roi[n_roi] = o;
+        s.mu_roi[n_roi++] = s.cells[i].mu;
       }
       if (mask.oavi) {
         s.oavi[i] = {o, observed ? binary_entropy_log_odds(l) : 1.0, bool(f & OccupancyGrid::kRoi),
                      observed, double(dist[idx])};
       }
     }
-    if (mask.csqmi) ev.csqmi += beam_csqmi(s.o, s.mu, range, sigma, band, s.csqmi);
-    if (mask.roi_csqmi && !s.o_roi.empty()) {
-      ev.roi_csqmi += beam_csqmi(s.o_roi, s.mu_roi, range, sigma, band, s.csqmi);
+    if (mask.csqmi) {
+      ev.csqmi += beam_csqmi({s.o.data(), n}, {s.mu.data(), n}, range, sigma, band, s.csqmi);
     }
-    if (mask.oavi) ev.oavi += beam_oavi(s.oavi, params.alpha_roi, params.alpha_pa, range);
+    if (mask.roi_csqmi && n_roi > 0) {
+      ev.roi_csqmi += beam_csqmi({s.o_roi.data(), n_roi}, {s.mu_roi.data(), n_roi}, range, sigma, band, s.csqmi);
+    }
+    if (mask.oavi) ev.oavi += beam_oavi({s.oavi.data(), n}, params.alpha_roi, params.alpha_pa, range);
   }
   return ev;
+}
+
+}  // namespace
+
+ViewpointEvaluation evaluate_viewpoint(const OccupancyGrid& map, const Eigen::Isometry3d& pose,
+                                       const RayPattern& rays, const ObjectiveParams& params,
+                                       EvaluationMask m) {
+  check_viewpoint_inside(map, pose.translation());
+  const int key = (m.csqmi ? 4 : 0) | (m.roi_csqmi ? 2 : 0) | (m.oavi ? 1 : 0);
+  switch (key) {
+    case 4: return evaluate_impl<true, false, false>(map, pose, rays, params);
+    case 2: return evaluate_impl<false, true, false>(map, pose, rays, params);
+    case 1: return evaluate_impl<false, false, true>(map, pose, rays, params);
+    case 7: return evaluate_impl<true, true, true>(map, pose, rays, params);
+    case 6: return evaluate_impl<true, true, false>(map, pose, rays, params);
+    case 5: return evaluate_impl<true, false, true>(map, pose, rays, params);
+    case 3: return evaluate_impl<false, true, true>(map, pose, rays, params);
+    default: return {};
+  }
 }
 
 }  // namespace coexplore

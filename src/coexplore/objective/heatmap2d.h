@@ -42,11 +42,15 @@ struct Heatmap2DParams {
   /// The obstacle: inclusive cell rectangle {x0, y0, x1, y1}. A thin wall
   /// narrower than the ROI wedge, so part of the ROI beyond it stays visible.
   std::array<int, 4> obstacle{44, 30, 56, 31};
-  /// The evaluated sensor: max_range 3 m (d_max) and the default fan of
-  /// ceil(2 pi * range / resolution) = 189 beams, about one ray per cell at max range.
+  /// The evaluated sensor: max_range 3 m (d_max; 30 cells, so a viewpoint sees
+  /// a neighbourhood rather than half the map) and the default fan of
+  /// ceil(2 pi * range / resolution) = 189 beams, about one ray per cell at max
+  /// range. Range noise sigma = resolution / 3, the ratio of the 3D study
+  /// (0.1 m at 0.3 m).
   ObjectiveParams objective = [] {
     ObjectiveParams p;
     p.max_range = 3.0;
+    p.range_sigma = 0.1 / 3.0;
     return p;
   }();
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -38,6 +39,22 @@ RayPattern planar_fan_pattern(int beams) {
     r.directions.emplace_back(std::cos(th), std::sin(th), 0.0);
   }
   return r;
+}
+
+RayCaster::RayCaster(const GridGeometry& g, const Eigen::Vector3d& origin)
+    : origin_(origin), lo_(g.min()), res_(g.resolution()) {
+  if (!origin.allFinite() || !g.contains(origin)) {
+    throw std::invalid_argument(
+        fmt::format("ray origin ({}, {}, {}) is outside the map", origin.x(), origin.y(), origin.z()));
+  }
+  CellIndex c = g.cell_of(origin);
+  for (int a = 0; a < 3; ++a) {
+    c[a] = std::clamp(c[a], 0, g.dims()[a] - 1);
+    cell_[a] = c[a];
+    dims_[a] = g.dims()[a];
+    stride_[a] = g.strides()[a];
+  }
+  index_ = g.linear(c);
 }
 
 }  // namespace coexplore

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "coexplore/objective/beam.h"
+#include "coexplore/objective/fast_exp.h"
 
 namespace coexplore {
 namespace {
@@ -114,6 +115,18 @@ TEST(BeamCsqmi, HandComputedSingleUnknownCellFarFromMaxRange) {
   EXPECT_NEAR(beam_csqmi(o, mu, 100.0, 0.1, 6.0, s), 1.0, 1e-12);
 }
 
+TEST(FastExp, MatchesTheLibraryExp) {
+  double worst = 0, worst_small = 0;
+  for (double x = 0; x <= 700; x += 0.0137) {
+    worst = std::max(worst, std::fabs(detail::exp_neg(x) / std::exp(-x) - 1));
+    if (x < detail::ExpTable::kMax) {
+      worst_small = std::max(worst_small, std::fabs(detail::exp_neg_small(x) / std::exp(-x) - 1));
+    }
+  }
+  EXPECT_LT(worst, 1e-14);
+  EXPECT_LT(worst_small, 1e-14);
+}
+
 TEST(BeamCsqmi, EmptyBeamIsZero) {
   CsqmiScratch s;
   EXPECT_EQ(beam_csqmi({}, {}, 5.0, 0.1, 6.0, s), 0.0);
@@ -136,6 +149,8 @@ TEST(BeamCsqmi, BandErrorIsBoundedOnTheSameBeams) {
       worst6 = std::max(worst6, std::fabs(b6 - exact));
       worst6_rel = std::max(worst6_rel, std::fabs(b6 - exact) / exact);
       worst8 = std::max(worst8, std::fabs(b8 - exact));
+      // A band too wide to drop anything checks the inlined exponential.
+      EXPECT_NEAR(beam_csqmi(b.o, b.mu, b.max_range, sigma, 50.0, s), exact, 1e-12 * exact);
     }
   }
   RecordProperty("band6_max_abs_error_bits", std::to_string(worst6));

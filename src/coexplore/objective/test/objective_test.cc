@@ -76,6 +76,32 @@ TEST(CastRay, MidpointDistancesAndOriginCellExcluded) {
   EXPECT_EQ(cells.size(), 2u);
 }
 
+TEST(CastRay, FastCasterMatchesTheReferenceTraversal) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const GridGeometry& g : {small_geometry(), GridGeometry::Planar({0, 0}, {4, 4}, 0.1)}) {
+    std::vector<RayCell> fast(RayCaster::max_ray_cells(g, 4.0));
+    for (int k = 0; k < 300; ++k) {
+      Eigen::Vector3d o(g.min() + (g.max() - g.min()).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng))));
+      Eigen::Vector3d d(2 * u(rng) - 1, 2 * u(rng) - 1, 2 * u(rng) - 1);
+      if (g.is_planar()) {
+        o.z() = 0.05;
+        d.z() = 0;
+      }
+      d.normalize();
+      const double range = 0.05 + 3.5 * u(rng);
+      std::vector<RayCell> ref;
+      cast_ray(g, o, d, range, ref);
+      const size_t n = RayCaster(g, o).cast(d, range, fast.data());
+      ASSERT_EQ(n, ref.size()) << k;
+      for (size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(fast[i].index, ref[i].index) << k << " " << i;
+        EXPECT_NEAR(fast[i].mu, ref[i].mu, 1e-9) << k << " " << i;
+      }
+    }
+  }
+}
+
 TEST(Objectives, KnownCellsScoreFarBelowUnknownCells) {
   const GridGeometry g = small_geometry();
   const OccupancyGrid unknown = filled(g, false, true), known = filled(g, true, true);

@@ -1,0 +1,66 @@
+#pragma once
+// Exponentials for the CSQMI kernel's inner loop, where a call to the library's
+// exp dominated the time. Both are exact to about 1e-16 relative (tested).
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+namespace coexplore::detail {
+
+// e^-x for 0 <= x <= 700, relative error ~1e-16: x = n ln2 - r with |r| <= ln2/2
+// (ln2 split in two for exactness), e^r by its degree-13 Taylor polynomial,
+// 2^-n from the exponent bits. Inlined in the pair loop, where glibc's exp and
+// its call dominated the time.
+/// e^-x for 0 <= x <= 700.
+inline double exp_neg(double x) {
+  constexpr double kLog2e = 1.4426950408889634, kLn2Hi = 0.693147180369123816490,
+                   kLn2Lo = 1.90821492927058770002e-10;
+  const double n = static_cast<double>(static_cast<int64_t>(x * kLog2e + 0.5));
+  const double r = (n * kLn2Hi - x) + n * kLn2Lo;
+  double p = 1.0 / 6227020800.0;  // 1/13!
+  p = p * r + 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  const uint64_t bits = static_cast<uint64_t>(1023 - static_cast<int64_t>(n)) << 52;
+  return p * std::bit_cast<double>(bits);
+}
+
+// e^-x for 0 <= x < 16 from a table of e^(-k/64) and a degree-6 Taylor factor
+// e^-r, 0 <= r < 1/64 (truncation < 5e-17): about half the work of exp_neg.
+struct ExpTable {
+  static constexpr int kPerUnit = 64;
+  static constexpr double kMax = 16.0;
+  double t[int(kMax) * kPerUnit + 1];
+  ExpTable() {
+    for (int k = 0; k <= int(kMax) * kPerUnit; ++k) t[k] = std::exp(-double(k) / kPerUnit);
+  }
+};
+inline const ExpTable kExpTable;
+
+/// e^-x for 0 <= x < ExpTable::kMax.
+inline double exp_neg_small(double x) {
+  const int k = static_cast<int>(x * ExpTable::kPerUnit);
+  const double r = x - k * (1.0 / ExpTable::kPerUnit);
+  double p = 1.0 / 720.0;
+  p = 1.0 / 120.0 - r * p;
+  p = 1.0 / 24.0 - r * p;
+  p = 1.0 / 6.0 - r * p;
+  p = 0.5 - r * p;
+  p = 1.0 - r * p;
+  p = 1.0 - r * p;
+  return kExpTable.t[k] * p;
+}
+
+
+}  // namespace coexplore::detail
