@@ -9,4 +9,4 @@ coexplore_layer(planning
   DEPS ${COEXPLORE_PLANNING_OBJECTIVE_DEP} coexplore_map coexplore_sensor Eigen3::Eigen fmt::fmt yaml-cpp)
 coexplore_layer_tests(planning
   SOURCES test/motion_primitive_test.cc test/primitive_library_test.cc test/collision_checker_test.cc
-          test/planner_test.cc test/planning_yaml_test.cc)
+          test/planner_test.cc test/planning_yaml_test.cc test/planner_objectives_test.cc)
