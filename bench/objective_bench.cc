@@ -92,7 +92,6 @@ void BM_ScoreViewpoints(benchmark::State& state, const char* name) {
     benchmark::DoNotOptimize(sum);
   }
   state.counters["viewpoints"] = double(s.viewpoints.size());
-  state.counters["value_vp10"] = sum;
 }
 BENCHMARK_CAPTURE(BM_ScoreViewpoints, csqmi, "csqmi")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ScoreViewpoints, roi_csqmi, "roi_csqmi")->Unit(benchmark::kMillisecond);

@@ -219,9 +219,11 @@ std::string grid_csv(const std::vector<double>& values, int width, int height) {
 
 std::vector<std::pair<std::string, std::string>> heatmap2d_csv_files(const Heatmap2D& h) {
   std::vector<double> codes(h.codes.begin(), h.codes.end());
-  std::vector<double> truth(h.truth.begin(), h.truth.end());
+  std::vector<double> truth(h.truth.begin(), h.truth.end()), roi(h.codes.size());
+  for (size_t i = 0; i < roi.size(); ++i) roi[i] = h.map.roi(int64_t(i)) ? 1.0 : 0.0;
   return {{"map.csv", grid_csv(codes, h.width, h.height)},
           {"environment.csv", grid_csv(truth, h.width, h.height)},
+          {"roi_mask.csv", grid_csv(roi, h.width, h.height)},
           {"csqmi.csv", grid_csv(h.csqmi, h.width, h.height)},
           {"roi_csqmi.csv", grid_csv(h.roi_csqmi, h.width, h.height)},
           {"uncertainty.csv", grid_csv(h.uncertainty, h.width, h.height)},

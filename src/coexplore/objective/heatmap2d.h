@@ -84,7 +84,8 @@ Heatmap2D compute_heatmap2d(const Heatmap2DParams& params);
 Heatmap2DParams parse_heatmap2d_params(const YAML::Node& root);
 
 /// The output files (name, contents): map.csv, environment.csv (1 = occupied
-/// in the true scene, 0 = free), csqmi.csv, roi_csqmi.csv,
+/// in the true scene, 0 = free), roi_mask.csv (1 = roi
+/// flag set, any state), csqmi.csv, roi_csqmi.csv,
 /// uncertainty.csv, roi.csv, proximity.csv, oavi.csv. Each is `height` rows of
 /// `width` comma-separated values, an empty field for NaN (occupied cells).
 std::vector<std::pair<std::string, std::string>> heatmap2d_csv_files(const Heatmap2D& h);
