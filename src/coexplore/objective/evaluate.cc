@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,12 +12,35 @@
 namespace coexplore {
 namespace {
 
+// Occupancy and entropy of an observed cell, memoised by the log-odds' bit
+// pattern: a map holds few distinct log-odds values (sums of l_hit and l_miss,
+// clamped), and exp/log1p per cell dominated scoring after a scan. Exact: a
+// hit returns the values computed from the same float.
+struct LogOddsMemo {
+  static constexpr int kSize = 512;
+  uint32_t key[kSize];
+  double o[kSize], h[kSize];
+  LogOddsMemo() { std::fill(std::begin(key), std::end(key), 0xFFFFFFFFu); }  // a NaN: never a key
+  void lookup(float l, double& out_o, double& out_h) {
+    const uint32_t bits = std::bit_cast<uint32_t>(l);
+    const uint32_t slot = (bits * 2654435761u) >> 23;  // top 9 bits
+    if (key[slot] != bits) {
+      key[slot] = bits;
+      o[slot] = probability_from_log_odds(l);
+      h[slot] = binary_entropy_log_odds(l);
+    }
+    out_o = o[slot];
+    out_h = h[slot];
+  }
+};
+
 // Per-thread work arrays, grown once and reused: scoring allocates nothing per ray.
 struct Scratch {
   std::vector<RayCell> cells;
   std::vector<double> o, mu, o_roi, mu_roi;
   std::vector<OaviCell> oavi;
   CsqmiScratch csqmi;
+  LogOddsMemo memo;
 };
 
 Scratch& thread_scratch() {
@@ -73,9 +98,9 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
       const int64_t idx = s.cells[i].index;
       const uint8_t f = flags[idx];
       const bool observed = f & OccupancyGrid::kObserved;
-      const double l = log_odds[idx];
-      // An unknown cell has log-odds 0 exactly: skip the exponentials.
-      const double o = observed ? probability_from_log_odds(l) : 0.5;
+      // An unknown cell has log-odds 0 exactly: o = 0.5, H = 1 bit.
+      double o = 0.5, h = 1.0;
+      if (observed) s.memo.lookup(log_odds[idx], o, h);
       if (mask.csqmi) {
         s.o[i] = o;
         s.mu[i] = s.cells[i].mu;
@@ -85,8 +110,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
         s.mu_roi[n_roi++] = s.cells[i].mu;
       }
       if (mask.oavi) {
-        s.oavi[i] = {o, observed ? binary_entropy_log_odds(l) : 1.0, bool(f & OccupancyGrid::kRoi),
-                     observed, double(dist[idx])};
+        s.oavi[i] = {o, h, bool(f & OccupancyGrid::kRoi), observed, double(dist[idx])};
       }
     }
     if (mask.csqmi) {
