@@ -36,9 +36,24 @@ std::unique_ptr<octomap::OcTree> to_octree(const OccupancyGrid& grid) {
   return tree;
 }
 
+namespace {
+// OctoMap keeps the .bt magic line protected; a derived name reaches it.
+struct BinaryHeader : octomap::AbstractOccupancyOcTree {
+  using octomap::AbstractOccupancyOcTree::binaryFileHeader;
+};
+}  // namespace
+
 void write_octomap_bt(std::ostream& out, const OccupancyGrid& grid) {
   auto tree = to_octree(grid);
-  if (!tree->writeBinary(out)) throw std::runtime_error("OctoMap failed to write the binary tree");
+  // What OcTree::writeBinary does, minus its " done." on stderr: maximum
+  // likelihood values, prune, the header lines readBinary expects, the data.
+  tree->toMaxLikelihood();
+  tree->prune();
+  out << BinaryHeader::binaryFileHeader << "\n# written by coexplore: the shared map, observed cells only\n"
+      << "id " << tree->getTreeType() << "\nsize " << tree->size() << "\nres " << tree->getResolution()
+      << "\ndata\n";
+  tree->writeBinaryData(out);
+  if (!out) throw std::runtime_error("OctoMap failed to write the binary tree");
 }
 
 void write_octomap_bt(const std::filesystem::path& path, const OccupancyGrid& grid) {
