@@ -6,5 +6,9 @@
 namespace coexplore::cli {
 
 void register_map_command(CLI::App& app);
+void register_heatmap_command(CLI::App& app);
+void register_trial_command(CLI::App& app);
+void register_study_command(CLI::App& app);
+void register_world_command(CLI::App& app);
 
 }  // namespace coexplore::cli

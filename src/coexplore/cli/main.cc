@@ -9,6 +9,10 @@ int main(int argc, char** argv) {
   CLI::App app{"coexplore: collaborative human-robot exploration via implicit coordination"};
   app.require_subcommand(1);
   coexplore::cli::register_map_command(app);
+  coexplore::cli::register_heatmap_command(app);
+  coexplore::cli::register_trial_command(app);
+  coexplore::cli::register_study_command(app);
+  coexplore::cli::register_world_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -22,16 +22,31 @@ void SimCameraOptions::validate() const {
 SimulatedCamera::SimulatedCamera(const DepthCamera& camera, SimCameraOptions options)
     : camera_(camera), options_(options) {
   options_.validate();
-  const int step = camera_.downsample() * options_.extra_downsample;
   const Intrinsics& k = camera_.intrinsics();
-  for (int v = 0; v < k.height; v += step) {
-    for (int u = 0; u < k.width; u += step) {
+  // The used pixels: every k-th (the camera's downsampling); with extra
+  // subsampling e, ceil((n - 1) / e) + 1 of them per axis spread evenly from the
+  // first to the last pixel, so the subsampled image still spans the whole FoV.
+  auto axis = [&](int size) {
+    std::vector<int> px;
+    const int ds = camera_.downsample(), e = options_.extra_downsample;
+    if (e == 1) {
+      for (int p = 0; p < size; p += ds) px.push_back(p);
+      return px;
+    }
+    const int used = (size + ds - 1) / ds;
+    const int n = std::max(2, (used - 1 + e - 1) / e + 1);
+    for (int i = 0; i < n; ++i) px.push_back(static_cast<int>(std::lround(double(i) * (size - 1) / (n - 1))));
+    return px;
+  };
+  const std::vector<int> us = axis(k.width), vs = axis(k.height);
+  for (int v : vs) {
+    for (int u : us) {
       // Same construction as DepthCamera::unit_rays(), so both agree bit for bit.
       rays_.push_back(camera_.back_project(u, v, 1.0).normalized().cast<float>());
       pixels_.emplace_back(u, v);
     }
   }
-  const int cols = (k.width + step - 1) / step, rows = (k.height + step - 1) / step;
+  const int cols = static_cast<int>(us.size()), rows = static_cast<int>(vs.size());
   constexpr int kTile = 4;
   cast_order_.reserve(rays_.size());
   for (int tr = 0; tr < rows; tr += kTile) {

@@ -1,0 +1,47 @@
+// coexplore trial: one simulated trial of the study, written to a folder.
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <optional>
+
+#include "coexplore/cli/commands.h"
+#include "coexplore/io/atomic_file.h"
+#include "coexplore/objective/params.h"
+#include "coexplore/study/study_config.h"
+#include "coexplore/study/trial.h"
+
+namespace coexplore::cli {
+
+void register_trial_command(CLI::App& app) {
+  struct Options {
+    std::string env, objective, config, out;
+    uint64_t seed = 0;
+    double duration = 0;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("trial", "Run one simulated trial (robot start and noise from the seed)");
+  sub->add_option("--env", opt->env, "Environment: a built-in name or a world YAML")->required();
+  sub->add_option("--objective", opt->objective, "csqmi, roi_csqmi or oavi")->required();
+  sub->add_option("--seed", opt->seed, "Seed of the robot's start position and sensor noise");
+  sub->add_option("--duration", opt->duration, "Simulated seconds (default: the config's, 600)");
+  sub->add_option("--config", opt->config, "Study config YAML (trial, robot, human, objective, planning)");
+  sub->add_option("--out", opt->out, "Output folder")->required();
+  sub->callback([opt] {
+    check_objective_name(opt->objective);
+    StudyConfig cfg = load_study_config_or_default(
+        opt->config.empty() ? std::nullopt : std::optional<std::filesystem::path>(opt->config));
+    if (opt->duration != 0) cfg.trial.duration_s = opt->duration;
+    const World world = load_world(opt->env);
+    spdlog::info("trial: {} / {} / seed {} for {} s", world.name, opt->objective, opt->seed, cfg.trial.duration_s);
+    TrialOutcome o = run_trial(world, opt->objective, opt->seed, cfg.trial);
+    std::filesystem::create_directories(opt->out);
+    write_trial_outputs(o, opt->out);
+    write_file_atomic(std::filesystem::path(opt->out) / "summary.json", to_json(o.summary).dump(2) + "\n");
+    spdlog::info("trial: ROI entropy {:.0f} -> {:.0f} bits, map entropy {:.0f} -> {:.0f} bits, {} collisions, "
+                 "plan {:.2f} ms, wall {:.1f} s; written to {}",
+                 o.summary.roi_entropy_initial, o.summary.roi_entropy_final, o.summary.map_entropy_initial,
+                 o.summary.map_entropy_final, o.summary.collisions, o.summary.plan_ms_mean, o.summary.wall_s, opt->out);
+  });
+}
+
+}  // namespace coexplore::cli

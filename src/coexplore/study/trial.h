@@ -1,0 +1,60 @@
+#pragma once
+// One simulated trial (paper section IV-A): the human's single scan marks the
+// ROI, then the robot maps at the mapping rate and replans at the planning
+// rate, in simulated time, for the trial's duration.
+
+#include <filesystem>
+#include <string>
+
+#include "coexplore/io/config.h"
+#include "coexplore/objective/params.h"
+#include "coexplore/planning/planner.h"
+#include "coexplore/sim/simulated_camera.h"
+#include "coexplore/sim/world.h"
+#include "coexplore/study/trial_record.h"
+
+namespace coexplore {
+
+/// Everything a trial is configured with, besides environment, objective and seed.
+struct TrialConfig {
+  /// Grid resolution (m); 0 = the world's suggestion.
+  double resolution = 0.0;
+  double duration_s = 600.0;
+  /// The robot sensor (Table I: D455, 5 m, 2x); in simulation a pixel with no
+  /// return clears free space to max range, as a real depth camera's zero reads.
+  SensorConfig robot;
+  HumanSensorConfig human;
+  /// Simulated-camera options of each sensor (noise, extra ray subsampling).
+  SimCameraOptions robot_sim, human_sim;
+  ObjectiveParams objective;
+  PlannerConfig planner = PlannerConfig::PaperSim();
+  /// Extra clearance (m) beyond the robot radius required at the start position.
+  double start_clearance = 0.2;
+
+  TrialConfig();
+  /// Table I hardware settings (arena): 0.2 m cells, robot 2 m, human 6 m at
+  /// 30%, 15 primitives at 0.40 m/s, 120 s.
+  static TrialConfig PaperHw();
+  /// Throws std::invalid_argument naming the bad value.
+  void validate() const;
+};
+
+/// A finished trial in memory; write_trial_outputs puts it on disk.
+struct TrialOutcome {
+  TrialSummary summary;
+  std::vector<TimeSeriesRow> series;
+  std::vector<Eigen::Vector3f> trajectory;  ///< robot positions at every mapping step
+  std::unique_ptr<OccupancyGrid> map;       ///< the final map
+};
+
+/// Runs one trial. Deterministic for a given (world, objective, seed, config):
+/// the robot's start and any sensor noise derive from `seed` only.
+TrialOutcome run_trial(const World& world, const std::string& objective, uint64_t seed,
+                       const TrialConfig& config);
+
+/// Writes dir/timeseries.csv, map.bt, map.ply (occupied cell centres) and
+/// trajectory.ply, each atomically. summary.json is left to the caller (it
+/// marks the trial finished).
+void write_trial_outputs(const TrialOutcome& outcome, const std::filesystem::path& dir);
+
+}  // namespace coexplore
