@@ -7,3 +7,10 @@ coexplore_layer(io
   DEPS coexplore_map yaml-cpp nlohmann_json::nlohmann_json coexplore_octomap fmt::fmt)
 target_include_directories(coexplore_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(coexplore_io PRIVATE ${COEXPLORE_STB_LIBRARY})
+coexplore_layer_tests(io
+  SOURCES test/atomic_file_test.cc test/point_cloud_test.cc test/depth_png_test.cc test/yaml_test.cc
+          test/map_writers_test.cc test/example_test.cc)
+if(TARGET coexplore_io_test)
+  target_include_directories(coexplore_io_test SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+  target_link_libraries(coexplore_io_test PRIVATE ${COEXPLORE_STB_LIBRARY})
+endif()
