@@ -171,3 +171,26 @@ TEST(CollisionChecker, PlanarMapRejectsVerticalMotion) {
 
 }  // namespace
 }  // namespace coexplore
+
+namespace coexplore {
+namespace {
+
+TEST(CollisionChecker, CoarseStepRequestStillSamplesEveryHalfCell) {
+  const GridGeometry geo({0, 0, 0}, {9, 9, 3}, 0.3);
+  OccupancyGrid g(geo);
+  testing::fill_free(g);
+  testing::fill_box(g, {4.85, 0, 0}, {5.0, 9, 3}, testing::kOccLogOdds);  // one cell thick: x in [4.8, 5.1)
+  CollisionConfig cfg;
+  cfg.robot_radius = 0.1;
+  const CollisionChecker chk(geo, cfg);
+  // Samples 1 m apart (x = 2.6, 3.6, 4.6, 5.6) would straddle the wall.
+  const MotionPrimitive p(RobotState::At({2.6, 4.5, 1.5}, 0.0), {0.75, 0, 0}, 4.0, 0.0);
+  const CollisionResult r = chk.check(g, p, 1.0);
+  EXPECT_EQ(r.reason, CollisionReason::kOccupied);
+  // The raw samples at the coarse step would have missed it.
+  const auto coarse = p.sample_positions(1.0);
+  EXPECT_TRUE(chk.check_samples(g, coarse, {}).feasible());
+}
+
+}  // namespace
+}  // namespace coexplore
