@@ -14,3 +14,10 @@ if(TARGET coexplore_io_test)
   target_include_directories(coexplore_io_test SYSTEM PRIVATE ${STB_INCLUDE_DIR})
   target_link_libraries(coexplore_io_test PRIVATE ${COEXPLORE_STB_LIBRARY})
 endif()
+# The example through the real command line (the README's main job) and its bad-input paths.
+if(COEXPLORE_BUILD_TESTS)
+  add_test(NAME coexplore_map_example_cli
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:coexplore_cli> -DSRC=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_cli -P ${PROJECT_SOURCE_DIR}/examples/simple_scene/check_cli.cmake)
+  set_tests_properties(coexplore_map_example_cli PROPERTIES LABELS io)
+endif()

@@ -176,7 +176,8 @@ PointCloud read_ply(const std::filesystem::path& path) {
       TokenReader tokens(text, pos);
       auto need = [&](const std::string& what, int64_t k, int64_t n) {
         auto v = tokens.next();
-        if (!v) throw std::invalid_argument(fmt::format("truncated data: {} {} declared, file ends in {} {}", n, what, what, k));
+        if (!v) throw std::invalid_argument(
+              fmt::format("truncated data: {} '{}' elements declared, file ends in {} {}", n, what, what, k));
         return *v;
       };
       for (size_t e = 0; e < vi; ++e) {
@@ -191,11 +192,11 @@ PointCloud read_ply(const std::filesystem::path& path) {
         for (size_t i = 0; i < vertex.props.size(); ++i) {
           const PlyProperty& p = vertex.props[i];
           if (p.is_list) {
-            const double n = need("vertices", k, vertex.count);
-            for (int64_t j = 0; j < int64_t(n); ++j) need("vertices", k, vertex.count);
+            const double n = need("vertex", k, vertex.count);
+            for (int64_t j = 0; j < int64_t(n); ++j) need("vertex", k, vertex.count);
             continue;
           }
-          const double v = need("vertices", k, vertex.count);
+          const double v = need("vertex", k, vertex.count);
           for (int a = 0; a < 3; ++a) {
             if (axis[a] == int(i)) xyz[a] = v;
           }
