@@ -5,4 +5,4 @@ coexplore_layer(objective
   DEPS coexplore_map coexplore_sensor TBB::tbb yaml-cpp fmt::fmt Eigen3::Eigen)
 coexplore_layer_tests(objective
   SOURCES test/beam_test.cc test/oavi_test.cc test/objective_test.cc test/params_test.cc
-          test/heatmap2d_test.cc)
+          test/heatmap2d_test.cc test/clamp_test.cc)

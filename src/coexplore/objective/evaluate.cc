@@ -15,19 +15,31 @@ namespace {
 // Occupancy and entropy of an observed cell, memoised by the log-odds' bit
 // pattern: a map holds few distinct log-odds values (sums of l_hit and l_miss,
 // clamped), and exp/log1p per cell dominated scoring after a scan. Exact: a
-// hit returns the values computed from the same float.
+// hit returns the values computed from the same float. The memo is valid for
+// one clamp rule (cell_occupancy's); configure() clears it when that changes.
 struct LogOddsMemo {
   static constexpr int kSize = 512;
   uint32_t key[kSize];
   double o[kSize], h[kSize];
-  LogOddsMemo() { std::fill(std::begin(key), std::end(key), 0xFFFFFFFFu); }  // a NaN: never a key
+  ClampRule rule{0.0, 0.0, false};
+  bool configured = false;
+  void configure(const ClampRule& r) {
+    if (configured && r.certain == rule.certain && r.free_at_or_below == rule.free_at_or_below &&
+        r.occupied_at_or_above == rule.occupied_at_or_above) {
+      return;
+    }
+    rule = r;
+    configured = true;
+    std::fill(std::begin(key), std::end(key), 0xFFFFFFFFu);  // a NaN: never a key
+  }
   void lookup(float l, double& out_o, double& out_h) {
     const uint32_t bits = std::bit_cast<uint32_t>(l);
     const uint32_t slot = (bits * 2654435761u) >> 23;  // top 9 bits
     if (key[slot] != bits) {
       key[slot] = bits;
-      o[slot] = probability_from_log_odds(l);
-      h[slot] = binary_entropy_log_odds(l);
+      const CellOccupancy c = cell_occupancy(l, rule);
+      o[slot] = c.o;
+      h[slot] = c.entropy;
     }
     out_o = o[slot];
     out_h = h[slot];
@@ -49,6 +61,18 @@ Scratch& thread_scratch() {
 }
 
 }  // namespace
+
+ClampRule ClampRule::from(const ObjectiveParams& p) {
+  return {p.certain_free_log_odds(), p.certain_occupied_log_odds(), p.clamped_cells_certain};
+}
+
+CellOccupancy cell_occupancy(float l, const ClampRule& rule) {
+  if (rule.certain) {
+    if (l <= rule.free_at_or_below) return {0.0, 0.0};
+    if (l >= rule.occupied_at_or_above) return {1.0, 0.0};
+  }
+  return {probability_from_log_odds(l), binary_entropy_log_odds(l)};
+}
 
 void check_viewpoint_inside(const OccupancyGrid& map, const Eigen::Vector3d& p) {
   if (!p.allFinite() || !map.geometry().contains(p)) {
@@ -78,6 +102,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
   const double band = params.csqmi_band_sigmas;
 
   Scratch& s = thread_scratch();
+  s.memo.configure(ClampRule::from(params));
   const size_t cap = RayCaster::max_ray_cells(g, range);
   if (s.cells.size() < cap) {
     s.cells.resize(cap);
@@ -93,7 +118,12 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     const Eigen::Vector3d dir = rays.world_frame ? d_ray : Eigen::Vector3d(rot * d_ray);
     const size_t n = caster.cast(dir, range, s.cells.data());
     if (n == 0) continue;
-    size_t n_roi = 0;
+    // A certain-occupied cell (o = 1) ends a CSQMI beam exactly: every later
+    // event has probability 0, and the later cells' q_j factors cancel between
+    // the formula's three terms. ROI-CSQMI's beam ends at such a cell only if it
+    // lies in the ROI (cells outside the ROI are not part of that beam).
+    size_t n_csqmi = 0, n_roi = 0;
+    bool csqmi_open = mask.csqmi, roi_open = mask.roi_csqmi;
     for (size_t i = 0; i < n; ++i) {
       const int64_t idx = s.cells[i].index;
       const uint8_t f = flags[idx];
@@ -101,20 +131,24 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
       // An unknown cell has log-odds 0 exactly: o = 0.5, H = 1 bit.
       double o = 0.5, h = 1.0;
       if (observed) s.memo.lookup(log_odds[idx], o, h);
-      if (mask.csqmi) {
-        s.o[i] = o;
-        s.mu[i] = s.cells[i].mu;
+      if (mask.csqmi && csqmi_open) {
+        s.o[n_csqmi] = o;
+        s.mu[n_csqmi++] = s.cells[i].mu;
+        csqmi_open = o != 1.0;
       }
-      if (mask.roi_csqmi && (f & OccupancyGrid::kRoi)) {
+      if (mask.roi_csqmi && roi_open && (f & OccupancyGrid::kRoi)) {
         s.o_roi[n_roi] = o;
         s.mu_roi[n_roi++] = s.cells[i].mu;
+        roi_open = o != 1.0;
       }
       if (mask.oavi) {
         s.oavi[i] = {o, h, bool(f & OccupancyGrid::kRoi), observed, double(dist[idx])};
+      } else if (!csqmi_open && !roi_open) {
+        break;
       }
     }
     if (mask.csqmi) {
-      ev.csqmi += beam_csqmi({s.o.data(), n}, {s.mu.data(), n}, range, sigma, band, s.csqmi);
+      ev.csqmi += beam_csqmi({s.o.data(), n_csqmi}, {s.mu.data(), n_csqmi}, range, sigma, band, s.csqmi);
     }
     if (mask.roi_csqmi && n_roi > 0) {
       ev.roi_csqmi += beam_csqmi({s.o_roi.data(), n_roi}, {s.mu_roi.data(), n_roi}, range, sigma, band, s.csqmi);

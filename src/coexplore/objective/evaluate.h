@@ -11,6 +11,27 @@
 
 namespace coexplore {
 
+/// How an observed cell's log-odds becomes the o and H the objectives use
+/// (ObjectiveParams::clamped_cells_certain and its bounds, in log-odds).
+struct ClampRule {
+  double free_at_or_below;      ///< log-odds at or below which a cell is certain free
+  double occupied_at_or_above;  ///< log-odds at or above which a cell is certain occupied
+  bool certain;                 ///< false: every cell keeps its probability
+  /// The rule `params` asks for.
+  static ClampRule from(const ObjectiveParams& params);
+};
+
+/// Occupancy probability and entropy (bits) of an observed cell.
+struct CellOccupancy {
+  double o;
+  double entropy;
+};
+
+/// The o and H of an observed cell of log-odds `l`: o = 0 and H = 0 at or below
+/// the lower clamp, o = 1 and H = 0 at or above the upper one when rule.certain,
+/// else o = 1 / (1 + e^-l) and H(o). (An unknown cell is o = 0.5, H = 1.)
+CellOccupancy cell_occupancy(float l, const ClampRule& rule);
+
 /// All objective values of one viewpoint (sums over its rays).
 struct ViewpointEvaluation {
   double csqmi = 0.0;

@@ -170,8 +170,7 @@ TEST(BeamCsqmi, KnownCellsScoreFarBelowUnknownCells) {
     mu.push_back(0.3 * (i + 0.5));
     unknown.push_back(0.5);
     // Fully known: o = 0.001. (OctoMap's clamp 0.12 is not "fully known" for
-    // CSQMI: such a cell keeps 0.53 bits and a beam of them scores higher than
-    // unknown cells; see ClampedFreeCellsStillCarryInformation.)
+    // the plain formula: see PlainFormulaKeepsClampedFreeCellsInformation.)
     known_free.push_back(0.001);
   }
   const double u = beam_csqmi(unknown, mu, 5.0, 0.1, 6.0, s);
@@ -181,10 +180,11 @@ TEST(BeamCsqmi, KnownCellsScoreFarBelowUnknownCells) {
   EXPECT_GE(k, 0.0);
 }
 
-TEST(BeamCsqmi, ClampedFreeCellsStillCarryInformation) {
-  // Documents a property of the formula the map layer's clamping exposes: 30
-  // cells at OctoMap's lower clamp 0.12 score far more than 30 unknown cells at
-  // 0.1 m spacing (5.4 vs 0.59 bits), because each keeps H(0.12) = 0.53 bits.
+TEST(BeamCsqmi, PlainFormulaKeepsClampedFreeCellsInformation) {
+  // The beam formula itself: 30 cells at o = 0.12 (OctoMap's lower clamp) score
+  // far more than 30 unknown cells at 0.1 m spacing (5.4 vs 0.59 bits), because
+  // each keeps H(0.12) = 0.53 bits. This is why the objectives treat clamped
+  // cells as certain (o = 0) by default; see clamp_test.cc and params.h.
   CsqmiScratch s;
   std::vector<double> mu, unknown(30, 0.5), clamped(30, 0.12);
   for (int i = 0; i < 30; ++i) mu.push_back(0.1 * (i + 1));
