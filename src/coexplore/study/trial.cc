@@ -198,6 +198,25 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
   s.extra["occluded_roi_cells"] = occluded.size();
   s.extra["robot_rays_per_frame"] = robot_cam.ray_count();
   s.extra["resolution"] = res;
+  // For the top-down figure: the human's FoV polygon and the occupied columns
+  // at the end (unique xy of occupied cells between 0.5 m and 3 m up).
+  nlohmann::json fov = nlohmann::json::array();
+  for (int i : {0, 1, 2, 0}) fov.push_back({roi.vertices()[i].x(), roi.vertices()[i].y()});
+  fov[1] = {0.5 * (roi.vertices()[1].x() + roi.vertices()[4].x()), 0.5 * (roi.vertices()[1].y() + roi.vertices()[4].y())};
+  fov[2] = {0.5 * (roi.vertices()[2].x() + roi.vertices()[3].x()), 0.5 * (roi.vertices()[2].y() + roi.vertices()[3].y())};
+  s.extra["human_fov_xy"] = fov;
+  std::vector<char> column(static_cast<size_t>(geom.dims().x()) * geom.dims().y(), 0);
+  nlohmann::json occ = nlohmann::json::array();
+  for (int64_t i = 0; i < map.num_cells(); ++i) {
+    if (map.state(i) != CellState::kOccupied) continue;
+    const CellIndex c = geom.cell(i);
+    const double z = geom.center(c).z() - world.box.min().z();
+    char& seen = column[static_cast<size_t>(c.y()) * geom.dims().x() + c.x()];
+    if (z < 0.5 || z > 3.0 || seen) continue;
+    seen = 1;
+    occ.push_back({geom.center(c).x(), geom.center(c).y()});
+  }
+  s.extra["occupied_xy"] = occ;
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;
 }
