@@ -69,51 +69,60 @@ class RayCaster {
   }
 
   size_t cast(const Eigen::Vector3d& dir, double max_range, RayCell* out) const {
-    double t_max[3], t_delta[3];
-    int64_t idx_step[3];
-    int c[3], step[3], bound[3];
+    // Per axis: next boundary crossing t, its spacing, the linear-index step and
+    // the crossings left before the ray leaves the grid. Scalars, so that the
+    // loop keeps them in registers: indexing arrays by the chosen axis sent the
+    // loop-carried t through memory (store forwarding on every cell).
+    double t[3], dt[3];
+    int64_t di[3];
+    int left[3];
     for (int a = 0; a < 3; ++a) {
-      c[a] = cell_[a];
       const double d = dir[a];
       if (d > 0.0) {
-        step[a] = 1;
-        bound[a] = dims_[a];
-        t_max[a] = (lo_[a] + (c[a] + 1) * res_ - origin_[a]) / d;
-        t_delta[a] = res_ / d;
+        t[a] = (lo_[a] + (cell_[a] + 1) * res_ - origin_[a]) / d;
+        dt[a] = res_ / d;
+        di[a] = stride_[a];
+        left[a] = dims_[a] - 1 - cell_[a];
       } else if (d < 0.0) {
-        step[a] = -1;
-        bound[a] = -1;
-        t_max[a] = (lo_[a] + c[a] * res_ - origin_[a]) / d;
-        t_delta[a] = -res_ / d;
+        t[a] = (lo_[a] + cell_[a] * res_ - origin_[a]) / d;
+        dt[a] = -res_ / d;
+        di[a] = -stride_[a];
+        left[a] = cell_[a];
       } else {
-        step[a] = 0;
-        bound[a] = -2;
-        t_max[a] = std::numeric_limits<double>::infinity();
-        t_delta[a] = 0.0;
+        t[a] = std::numeric_limits<double>::infinity();
+        dt[a] = 0.0;
+        di[a] = 0;
+        left[a] = std::numeric_limits<int>::max();
       }
-      idx_step[a] = step[a] * stride_[a];
     }
+    double tx = t[0], ty = t[1], tz = t[2];
+    const double dtx = dt[0], dty = dt[1], dtz = dt[2];
+    int lx = left[0], ly = left[1], lz = left[2];
     int64_t idx = index_;
     size_t n = 0;
     double t_enter = 0.0;
-    bool first = true;  // the origin's own cell is not emitted
+    bool emit = false;  // the origin's own cell is not emitted
     for (;;) {
-      // Branch-free argmin: the axis sequence is data-dependent, so branches here
-      // mispredict about every other cell.
-      const bool x_lt_y = t_max[0] < t_max[1];
-      const double t_xy = x_lt_y ? t_max[0] : t_max[1];
-      const int a_xy = x_lt_y ? 0 : 1;
-      const bool xy_lt_z = t_xy < t_max[2];
-      const int axis = xy_lt_z ? a_xy : 2;
-      const double t_next = xy_lt_z ? t_xy : t_max[2];
-      if (!first) out[n++] = {idx, 0.5 * (t_enter + std::min(t_next, max_range))};
-      first = false;
+      // Branch-free argmin (ties go to the later axis, as before): the axis
+      // sequence is data-dependent, so branches here mispredict about every other cell.
+      const bool x_lt_y = tx < ty;
+      const double t_xy = x_lt_y ? tx : ty;
+      const bool xy_lt_z = t_xy < tz;
+      const double t_next = xy_lt_z ? t_xy : tz;
+      if (emit) out[n++] = {idx, 0.5 * (t_enter + std::min(t_next, max_range))};
+      emit = true;
       if (t_next >= max_range) break;
-      c[axis] += step[axis];
-      if (c[axis] == bound[axis]) break;
-      idx += idx_step[axis];
+      const bool ax = xy_lt_z && x_lt_y, ay = xy_lt_z && !x_lt_y, az = !xy_lt_z;
+      const int l = ax ? lx : ay ? ly : lz;
+      if (l == 0) break;  // the next cell is outside the grid
+      lx -= ax;
+      ly -= ay;
+      lz -= az;
+      idx += ax ? di[0] : ay ? di[1] : di[2];
+      tx += ax ? dtx : 0.0;
+      ty += ay ? dty : 0.0;
+      tz += az ? dtz : 0.0;
       t_enter = t_next;
-      t_max[axis] += t_delta[axis];
     }
     return n;
   }
