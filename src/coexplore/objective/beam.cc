@@ -52,16 +52,24 @@ double beam_csqmi(std::span<const double> o, std::span<const double> mu_in, doub
   const double inv4s2 = 1.0 / (4.0 * sigma * sigma);
   double s2_off = 0.0, s3_off = 0.0;
   if (band_sigmas * band_sigmas * 0.25 < detail::ExpTable::kMax) {  // band <= 8 sigma: argument < 16
+    // For each j, the partner range l in (j, end) within the band (end never
+    // decreases with j, mu being sorted), then A = sum_l p_l K and B = sum_l
+    // w_l K, so that a pair costs one kernel value and two multiply-adds.
     const double cut = band_sigmas * sigma;
+    size_t end = 1;
     for (size_t j = 0; j + 1 < n; ++j) {
-      const double pj = p[j], wj = w[j], mj = mu[j];
-      for (size_t l = j + 1; l < n; ++l) {
+      const double mj = mu[j];
+      if (end <= j) end = j + 1;
+      while (end < n && mu[end] - mj <= cut) ++end;
+      double a = 0.0, b = 0.0;
+      for (size_t l = j + 1; l < end; ++l) {
         const double dx = mu[l] - mj;
-        if (dx > cut) break;
-        const double k = detail::exp_neg_small(dx * dx * inv4s2);
-        s2_off += pj * p[l] * k;
-        s3_off += (pj * w[l] + p[l] * wj) * k;
+        const double k = detail::exp_neg_band(dx * dx * inv4s2);
+        a += p[l] * k;
+        b += w[l] * k;
       }
+      s2_off += p[j] * a;
+      s3_off += p[j] * b + w[j] * a;
     }
   } else if (std::isfinite(band_sigmas) && band_sigmas <= 50.0) {  // kernel argument <= 625
     const double cut = band_sigmas * sigma;

@@ -62,5 +62,25 @@ inline double exp_neg_small(double x) {
   return kExpTable.t[k] * p;
 }
 
+// e^-x for 0 <= x < 16 from a table of e^(-k/256) and a degree-3 Taylor factor
+// e^-r, 0 <= r < 1/256: truncation r^4/24 < 1e-11 relative (tested), in
+// half the multiplications of exp_neg_small. The CSQMI band loop's kernel.
+struct ExpTableFine {
+  static constexpr int kPerUnit = 256;
+  static constexpr double kMax = 16.0;
+  double t[int(kMax) * kPerUnit + 1];
+  ExpTableFine() {
+    for (int k = 0; k <= int(kMax) * kPerUnit; ++k) t[k] = std::exp(-double(k) / kPerUnit);
+  }
+};
+inline const ExpTableFine kExpTableFine;
+
+/// e^-x for 0 <= x < ExpTableFine::kMax, relative error below 1e-11.
+inline double exp_neg_band(double x) {
+  const int k = static_cast<int>(x * ExpTableFine::kPerUnit);
+  const double r = x - k * (1.0 / ExpTableFine::kPerUnit);
+  const double p = 1.0 - r * (1.0 - r * (0.5 - r * (1.0 / 6.0)));
+  return kExpTableFine.t[k] * p;
+}
 
 }  // namespace coexplore::detail

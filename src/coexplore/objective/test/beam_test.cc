@@ -125,6 +125,65 @@ TEST(FastExp, MatchesTheLibraryExp) {
   }
   EXPECT_LT(worst, 1e-14);
   EXPECT_LT(worst_small, 1e-14);
+  // The band loop's cheaper kernel: documented bound 1e-11 relative.
+  double worst_band = 0;
+  for (double x = 0; x < detail::ExpTableFine::kMax; x += 0.000731) {
+    worst_band = std::max(worst_band, std::fabs(detail::exp_neg_band(x) / std::exp(-x) - 1));
+  }
+  EXPECT_LT(worst_band, 1e-11);
+}
+
+// The banded formula of method.md written plainly: every pair with |mu_l - mu_j|
+// <= band * sigma, library exp, no reassociation.
+double plain_banded_csqmi(const std::vector<double>& o, const std::vector<double>& mu_in, double max_range,
+                          double sigma, double band) {
+  const size_t c = o.size(), n = c + 1;
+  std::vector<double> p(n), w(n), mu(mu_in);
+  mu.push_back(max_range);
+  double free_so_far = 1.0, q_all = 1.0;
+  for (size_t i = 0; i < c; ++i) {
+    p[i] = o[i] * free_so_far;
+    free_so_far *= 1.0 - o[i];
+  }
+  p[c] = free_so_far;
+  for (size_t i = 0; i < n; ++i) {
+    double q = 1.0;
+    for (size_t j = i + 1; j < c; ++j) q *= o[j] * o[j] + (1 - o[j]) * (1 - o[j]);
+    w[i] = p[i] * p[i] * (i < c ? q : 1.0);
+  }
+  for (size_t i = 0; i < c; ++i) q_all *= o[i] * o[i] + (1 - o[i]) * (1 - o[i]);
+  double s1 = 0, s2 = 0, s3 = 0;
+  for (size_t j = 0; j < n; ++j) {
+    s1 += w[j];
+    for (size_t l = 0; l < n; ++l) {
+      const double dx = mu[l] - mu[j];
+      if (std::fabs(dx) > band * sigma) continue;
+      const double k = std::exp(-dx * dx / (4 * sigma * sigma));
+      s2 += p[j] * p[l] * k;
+      s3 += p[j] * w[l] * k;
+    }
+  }
+  return std::log2(s1 * q_all * s2 / (s3 * s3));
+}
+
+TEST(BeamCsqmi, FastBandPathMatchesThePlainBandedFormula) {
+  // The band loop's reassociated sums and table kernel change the banded value
+  // by rounding only: within 1e-9 relative on beams up to 60 cells.
+  std::mt19937_64 rng(19);
+  CsqmiScratch s;
+  double worst = 0;
+  for (size_t c : {1, 2, 5, 12, 30, 60}) {
+    for (int r = 0; r < 20; ++r) {
+      for (double band : {3.0, 6.0, 8.0}) {
+        const RandomBeam b = random_beam(rng, c, 0.1);
+        const double plain = plain_banded_csqmi(b.o, b.mu, b.max_range, 0.1, band);
+        const double fast = beam_csqmi(b.o, b.mu, b.max_range, 0.1, band, s);
+        worst = std::max(worst, std::fabs(fast - plain) / std::max(1e-300, std::fabs(plain)));
+        EXPECT_NEAR(fast, plain, 1e-9 * std::fabs(plain) + 1e-13) << c << " " << band;
+      }
+    }
+  }
+  RecordProperty("fast_band_max_rel_error", std::to_string(worst));
 }
 
 TEST(BeamCsqmi, EmptyBeamIsZero) {
