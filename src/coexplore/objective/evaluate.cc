@@ -124,6 +124,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     // lies in the ROI (cells outside the ROI are not part of that beam).
     size_t n_csqmi = 0, n_roi = 0;
     bool csqmi_open = mask.csqmi, roi_open = mask.roi_csqmi;
+    bool csqmi_all_roi = true;  // every CSQMI cell in the ROI: both beams are the same
     for (size_t i = 0; i < n; ++i) {
       const int64_t idx = s.cells[i].index;
       const uint8_t f = flags[idx];
@@ -135,6 +136,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
         s.o[n_csqmi] = o;
         s.mu[n_csqmi++] = s.cells[i].mu;
         csqmi_open = o != 1.0;
+        csqmi_all_roi = csqmi_all_roi && (f & OccupancyGrid::kRoi);
       }
       if (mask.roi_csqmi && roi_open && (f & OccupancyGrid::kRoi)) {
         s.o_roi[n_roi] = o;
@@ -147,11 +149,18 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
         break;
       }
     }
+    double beam_value = 0.0;
     if (mask.csqmi) {
-      ev.csqmi += beam_csqmi({s.o.data(), n_csqmi}, {s.mu.data(), n_csqmi}, range, sigma, band, s.csqmi);
+      beam_value = beam_csqmi({s.o.data(), n_csqmi}, {s.mu.data(), n_csqmi}, range, sigma, band, s.csqmi);
+      ev.csqmi += beam_value;
     }
     if (mask.roi_csqmi && n_roi > 0) {
-      ev.roi_csqmi += beam_csqmi({s.o_roi.data(), n_roi}, {s.mu_roi.data(), n_roi}, range, sigma, band, s.csqmi);
+      // When the ROI beam is the CSQMI beam (same cells in the same order), its
+      // value is the same computation: reuse it (exact).
+      if (!(mask.csqmi && csqmi_all_roi && n_roi == n_csqmi)) {
+        beam_value = beam_csqmi({s.o_roi.data(), n_roi}, {s.mu_roi.data(), n_roi}, range, sigma, band, s.csqmi);
+      }
+      ev.roi_csqmi += beam_value;
     }
     if (mask.oavi) ev.oavi += beam_oavi({s.oavi.data(), n}, params.alpha_roi, params.alpha_pa, range);
   }
