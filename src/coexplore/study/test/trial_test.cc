@@ -2,9 +2,12 @@
 // study's cheaper robot camera (fewer rays) builds the same map.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "coexplore/map/roi_frustum.h"
+#include "coexplore/objective/objective.h"
 #include "coexplore/map/scan_integrator.h"
 #include "coexplore/sensor/frames.h"
 #include "coexplore/sim/ray_scene.h"
@@ -113,6 +116,33 @@ TEST(TrialTest, SubsampledRobotCameraBuildsTheSameMap) {
     std::printf("%s: %.4f of %ld observed cells agree; free->unknown %ld, occupied->free %ld\n", env,
                 double(same) / observed, long(observed), long(conf[1][0]), long(conf[2][1]));
     EXPECT_GE(double(same) / observed, 0.99) << env << ": " << same << " of " << observed;
+    // What the planner sees, at 63 viewpoints around the flight in groups of 21:
+    // both maps pick the same best view in most groups; CSQMI scores stay within
+    // 5% of the group's best. OAVI reads the obstacle distances, which fewer rays
+    // fill more sparsely behind surfaces: its scores move by up to ~45% of the
+    // group's best (measured 27% two_walls, 44% cave), a known cost of the
+    // cheaper camera that the closing note reports.
+    for (const char* name : {"oavi", "csqmi"}) {
+      const auto objective = make_objective(name, cfg.objective, cfg.robot.camera, geom);
+      double worst = 0;
+      int same_best = 0;
+      for (int group = 0; group < 3; ++group) {
+        std::vector<Eigen::Isometry3d> views;
+        for (int v = 0; v < 21; ++v) {
+          const double a = 2.0 * group + 0.3 * v;
+          views.push_back(camera_pose_from_yaw(c0 + Eigen::Vector3d(1.5 * std::cos(a), 1.5 * std::sin(a), 0.0),
+                                               world.human_yaw() + 0.25 * (v % 7 - 3)));
+        }
+        const auto se = score_viewpoints(*objective, exact, views);
+        const auto sc = score_viewpoints(*objective, cheap, views);
+        const double best = *std::max_element(se.begin(), se.end());
+        for (size_t v = 0; v < views.size(); ++v) worst = std::max(worst, std::fabs(sc[v] - se[v]) / best);
+        same_best += std::max_element(se.begin(), se.end()) - se.begin() == std::max_element(sc.begin(), sc.end()) - sc.begin();
+      }
+      std::printf("%s %s: worst score difference / best score %.4f, same best view in %d/3 groups\n", env, name, worst, same_best);
+      if (std::string(name) == "csqmi") EXPECT_LT(worst, 0.05) << env << " " << name;
+      EXPECT_GE(same_best, 2) << env << " " << name;
+    }
     EXPECT_NEAR(cheap.map_entropy_bits(), exact.map_entropy_bits(), 0.01 * exact.map_entropy_bits()) << env;
     EXPECT_NEAR(cheap.roi_entropy_bits(), exact.roi_entropy_bits(), 0.01 * exact.roi_entropy_bits()) << env;
   }
