@@ -140,7 +140,9 @@ TEST(TrialTest, SubsampledRobotCameraBuildsTheSameMap) {
         same_best += std::max_element(se.begin(), se.end()) - se.begin() == std::max_element(sc.begin(), sc.end()) - sc.begin();
       }
       std::printf("%s %s: worst score difference / best score %.4f, same best view in %d/3 groups\n", env, name, worst, same_best);
-      if (std::string(name) == "csqmi") EXPECT_LT(worst, 0.05) << env << " " << name;
+      if (std::string(name) == "csqmi") {
+        EXPECT_LT(worst, 0.05) << env << " " << name;
+      }
       EXPECT_GE(same_best, 2) << env << " " << name;
     }
     EXPECT_NEAR(cheap.map_entropy_bits(), exact.map_entropy_bits(), 0.01 * exact.map_entropy_bits()) << env;
