@@ -24,8 +24,10 @@ SimulatedCamera::SimulatedCamera(const DepthCamera& camera, SimCameraOptions opt
   options_.validate();
   const Intrinsics& k = camera_.intrinsics();
   // The used pixels: every k-th (the camera's downsampling); with extra
-  // subsampling e, ceil((n - 1) / e) + 1 of them per axis spread evenly from the
-  // first to the last pixel, so the subsampled image still spans the whole FoV.
+  // subsampling e, ceil((n - 1) / e) + 1 pixels per axis spread evenly from the
+  // first to the last pixel of the image, so the subsampled rays span the whole
+  // FoV (a subset of the k-th pixels would leave a margin uncovered; the study's
+  // equivalence test in study/test/trial_test.cc measures the difference).
   auto axis = [&](int size) {
     std::vector<int> px;
     const int ds = camera_.downsample(), e = options_.extra_downsample;

@@ -122,21 +122,26 @@ TEST(SimulatedCamera, ReturnsCloserThanMinRangeAreDropped) {
   EXPECT_EQ(st.too_close, st.rays);
 }
 
-TEST(SimulatedCamera, ExtraDownsamplingIsASubsetOfTheExactRays) {
+TEST(SimulatedCamera, ExtraDownsamplingSpansTheWholeImage) {
   const DepthCamera cam = DepthCamera::D455(5.0, 2);
   SimCameraOptions opt;
   opt.extra_downsample = 3;
   const SimulatedCamera coarse(cam, opt), exact(cam);
-  EXPECT_EQ(coarse.ray_count(), size_t((424 + 2) / 3) * size_t((240 + 2) / 3));
+  // ceil((n - 1) / 3) + 1 pixels per axis of the n = 424 x 240 used ones,
+  // spread from the first pixel of the image to the last.
+  EXPECT_EQ(coarse.ray_count(), size_t(423 / 3 + 1) * size_t((239 + 2) / 3 + 1));
+  EXPECT_EQ(coarse.pixel(0), Eigen::Vector2i(0, 0));
+  EXPECT_EQ(coarse.pixel(coarse.ray_count() - 1), Eigen::Vector2i(847, 479));
   const RayScene scene = wall_scene(3.0f);
-  const auto a = coarse.capture(scene, kPose), b = exact.capture(scene, kPose);
-  const int cols = cam.cols();
+  const auto a = coarse.capture(scene, kPose);
+  // Each ray is the camera's ray through its pixel: on the wall at z = 3 it
+  // lands where back-projection puts that pixel.
   for (size_t i = 0; i < coarse.ray_count(); i += 13) {
     const Eigen::Vector2i px = coarse.pixel(i);
-    const size_t j = size_t(px.y() / 2) * cols + size_t(px.x() / 2);
-    EXPECT_EQ(exact.pixel(j), px);
-    EXPECT_EQ(a[i], b[j]);
+    const Eigen::Vector3d expect = kPose * cam.back_project(px.x(), px.y(), 3.0);
+    EXPECT_LT((a[i].cast<double>() - expect).norm(), 1e-4) << px.transpose();
   }
+  (void)exact;
   opt.extra_downsample = 0;
   EXPECT_THROW(SimulatedCamera(cam, opt), std::invalid_argument);
   opt.extra_downsample = 1;
