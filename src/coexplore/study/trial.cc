@@ -34,6 +34,7 @@ TrialConfig TrialConfig::PaperHw() {
   c.human.fov_fraction = 0.3;
   c.objective.max_range = 2.0;
   c.planner = PlannerConfig::PaperHw();
+  c.start_clearance = 0.02;  // the arena is 2 m tall: 0.35 m from the start height to the ceiling
   return c;
 }
 
@@ -69,20 +70,6 @@ uint64_t mix(uint64_t a, uint64_t b) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
-}
-
-Eigen::Vector3d draw_start(const World& world, const RayScene& scene, const OccupancyGrid& map,
-                           double clearance, uint64_t seed) {
-  std::mt19937_64 rng(mix(seed, 1));
-  const Eigen::AlignedBox3d& b = world.robot_start_box;
-  std::uniform_real_distribution<double> ux(b.min().x(), b.max().x()), uy(b.min().y(), b.max().y());
-  for (int attempt = 0; attempt < 10000; ++attempt) {
-    const Eigen::Vector3d p(ux(rng), uy(rng), world.start_height);
-    if (!map.geometry().contains(p) || scene.sphere_contact(p, clearance)) continue;
-    if (map.state(map.geometry().linear(map.geometry().cell_of(p))) == CellState::kOccupied) continue;
-    return p;
-  }
-  throw std::runtime_error(fmt::format("world '{}': no collision-free start in the robot start box", world.name));
 }
 
 }  // namespace
@@ -123,8 +110,13 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
   const ScanOptions robot_scan = config.robot.scan_options(d_max);
   const double radius = config.planner.collision.robot_radius;
 
-  RobotState state = RobotState::At(draw_start(world, scene, map, radius + config.start_clearance, seed),
-                                    world.human_yaw());
+  // A seeded start in the 4 x 4 m box, clear of the true geometry and seen by
+  // the human (so it is known free space, never inside an obstacle).
+  const Eigen::Vector3d start = sample_robot_start(world, scene, radius + config.start_clearance, mix(seed, 1));
+  if (map.state(geom.linear(geom.cell_of(start))) == CellState::kOccupied) {
+    throw std::runtime_error(fmt::format("world '{}': the drawn start lies in an occupied cell", world.name));
+  }
+  RobotState state = RobotState::At(start, world.human_yaw());
   const int rate = static_cast<int>(std::lround(config.planner.mapping_rate_hz));
   const int plan_every = static_cast<int>(std::lround(config.planner.mapping_rate_hz / config.planner.planning_rate_hz));
   const int64_t steps = std::llround(config.duration_s * rate);
