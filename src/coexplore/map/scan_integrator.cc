@@ -50,14 +50,29 @@ inline void walk_inside(const GridGeometry& g, const Eigen::Vector3d& start, con
     idx_step[a] = step[a] * strides[a];
   }
   int64_t idx = g.linear(c);
-  f(idx, off);
+  f(idx, static_cast<const int*>(off));
+  // Scalars, and the axis choice as conditional moves: the choice is
+  // unpredictable, so a branch per step costs more than computing all three.
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
+  int lx = left[0], ly = left[1], lz = left[2];
   for (; remaining > 0; --remaining) {
-    const int axis = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2)
-                                           : (t_max[1] < t_max[2] ? 1 : 2);
-    if (t_max[axis] == kInf) return;  // as traverse_segment (only for denormal directions)
-    idx += idx_step[axis];
-    off[axis] += step[axis];
-    t_max[axis] = --left[axis] == 0 ? kInf : t_max[axis] + t_delta[axis];
+    // The same choice as traverse_segment: (x < y) ? (x < z ? x : z) : (y < z ? y : z).
+    const bool xy = tx < ty;
+    const bool ax = xy & (tx < tz);
+    const bool ay = !xy & (ty < tz);
+    const bool az = !(ax | ay);
+    if ((ax ? tx : ay ? ty : tz) == kInf) return;  // as traverse_segment (denormal directions only)
+    idx += ax ? idx_step[0] : ay ? idx_step[1] : idx_step[2];
+    off[0] += ax ? step[0] : 0;
+    off[1] += ay ? step[1] : 0;
+    off[2] += az ? step[2] : 0;
+    lx -= ax;
+    ly -= ay;
+    lz -= az;
+    tx = ax ? (lx == 0 ? kInf : tx + dx) : tx;
+    ty = ay ? (ly == 0 ? kInf : ty + dy) : ty;
+    tz = az ? (lz == 0 ? kInf : tz + dz) : tz;
     f(idx, static_cast<const int*>(off));
   }
 }

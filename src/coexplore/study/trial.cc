@@ -3,7 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
-#include <random>
+#include <map>
 #include <stdexcept>
 
 #include "coexplore/io/atomic_file.h"
@@ -130,6 +130,7 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
   s.roi_entropy_initial = map.roi_entropy_bits();
   s.map_entropy_initial = map.map_entropy_bits();
   std::vector<double> plan_ms;
+  std::map<std::string, int64_t> outcomes, blocked;  // diagnostics: plan outcomes, forward feasibility
   std::unique_ptr<MotionPrimitive> primitive;
   double primitive_t0 = 0;
   int64_t seconds_since_entry = -1, seconds_in_roi = 0;
@@ -145,6 +146,8 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
       this_plan_ms = plan.planning_ms;
       plan_ms.push_back(plan.planning_ms);
       if (plan.outcome != PlanOutcome::kBest) ++s.fallbacks;
+      ++outcomes[to_string(plan.outcome)];
+      for (int c = 0; c < plan.num_forward; ++c) ++blocked[to_string(plan.candidates[c].collision.reason)];
     }
     if (k % rate == 0) {  // a whole simulated second: one row
       out.series.push_back({t, map.roi_entropy_bits(), map.map_entropy_bits(), state.position.x(),
@@ -190,6 +193,8 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
   s.extra["occluded_roi_cells"] = occluded.size();
   s.extra["robot_rays_per_frame"] = robot_cam.ray_count();
   s.extra["resolution"] = res;
+  s.extra["plan_outcomes"] = outcomes;
+  s.extra["forward_primitive_checks"] = blocked;
   // For the top-down figure: the human's FoV polygon and the occupied columns
   // at the end (unique xy of occupied cells between 0.5 m and 3 m up).
   nlohmann::json fov = nlohmann::json::array();

@@ -152,3 +152,8 @@ TEST(TrialTest, SubsampledRobotCameraBuildsTheSameMap) {
 
 }  // namespace
 }  // namespace coexplore
+
+// Rejected speed option, for the record: walking the eq. 1 extension behind
+// each hit cell once per frame instead of once per ray kept occupancy
+// identical but moved OAVI scores by up to 25% of the best (two_walls), so the
+// integrator walks every ray.
