@@ -159,7 +159,7 @@ std::vector<ClaimCheck> check_claims(const std::vector<GroupStats>& groups, doub
   }
   {  // 5. OAVI explores the occluded region closest to the human first.
     ClaimCheck c{"OAVI explores the occluded region closest to the human first", "", "", Verdict::kNotTestable,
-                 "mean distance from the human of the occluded ROI cells first seen in the first 60 s: OAVI < ROI-CSQMI"};
+                 "mean distance from the human of the first 100 occluded ROI cells the robot observes: OAVI < ROI-CSQMI"};
     const auto envs = envs_with(t, {"roi_csqmi", "oavi"});
     if (!envs.empty()) {
       std::vector<double> a, b;

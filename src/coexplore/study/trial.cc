@@ -101,6 +101,7 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
   for (int64_t i = 0; i < map.num_cells(); ++i)
     if (map.roi(i) && !map.observed(i)) occluded.push_back(i);
   std::vector<char> occluded_seen(occluded.size(), 0);
+  constexpr int64_t kFirstOccluded = 100;
   double early_sum = 0;
   int64_t early_n = 0;
 
@@ -159,13 +160,13 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
         seconds_in_roi += inside;
       }
       if (s.roi_half_time_s < 0 && map.roi_entropy_bits() <= 0.5 * s.roi_entropy_initial) s.roi_half_time_s = t;
-      if (t <= 60.0) {
-        for (size_t j = 0; j < occluded.size(); ++j) {
-          if (!occluded_seen[j] && map.observed(occluded[j])) {
-            occluded_seen[j] = 1;
-            early_sum += (geom.center(occluded[j]) - world.human_position()).norm();
-            ++early_n;
-          }
+      // The first kFirstOccluded occluded ROI cells observed (in index order
+      // within a second): which part of the hidden region is explored first.
+      for (size_t j = 0; j < occluded.size() && early_n < kFirstOccluded; ++j) {
+        if (!occluded_seen[j] && map.observed(occluded[j])) {
+          occluded_seen[j] = 1;
+          early_sum += (geom.center(occluded[j]) - world.human_position()).norm();
+          ++early_n;
         }
       }
     }

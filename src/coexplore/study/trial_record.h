@@ -35,8 +35,8 @@ struct TrialSummary {
   double time_in_roi_fraction = 0;
   /// First second at which ROI entropy fell to half its initial value (-1: never).
   double roi_half_time_s = -1;
-  /// Mean distance from the human of the occluded ROI cells (unknown after the
-  /// human's scan) first observed in the first 60 s (-1: none observed).
+  /// Mean distance from the human of the first 100 occluded ROI cells (unknown
+  /// after the human's scan) the robot observed (-1: none observed).
   double early_occluded_distance_m = -1;
   int64_t fallbacks = 0;   ///< planning steps that took a fallback (turn/hover)
   double wall_s = 0;       ///< wall time of the trial
