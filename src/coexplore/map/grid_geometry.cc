@@ -41,13 +41,6 @@ GridGeometry GridGeometry::Planar(const Eigen::Vector2d& min_xy, const Eigen::Ve
                       resolution);
 }
 
-bool GridGeometry::contains(const Eigen::Vector3d& p) const {
-  // Defined through cell_of so that the two can never disagree by rounding
-  // (min + dims * res may round below a point whose cell index is dims).
-  if (!p.allFinite()) return false;
-  return contains(cell_of(p));
-}
-
 CellIndex GridGeometry::cell(int64_t linear) const {
   const int64_t plane = int64_t(dims_.x()) * dims_.y();
   const int z = static_cast<int>(linear / plane);

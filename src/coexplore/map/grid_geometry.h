@@ -37,7 +37,15 @@ class GridGeometry {
 
   /// True when p lies in the half-open box [min, max), i.e. cell_of(p) is a grid cell
   /// (false for non-finite p).
-  bool contains(const Eigen::Vector3d& p) const;
+  /// Inline and equivalent to contains(cell_of(p)): floor(q) is in [0, n) iff q
+  /// is, for the same q = (x - min) / res (NaN and inf fail the comparisons).
+  bool contains(const Eigen::Vector3d& p) const {
+    for (int a = 0; a < 3; ++a) {
+      const double q = (p[a] - min_[a]) / res_;
+      if (!(q >= 0.0 && q < dims_[a])) return false;
+    }
+    return true;
+  }
   bool contains(const CellIndex& c) const {
     return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
   }

@@ -2,7 +2,7 @@
 coexplore_layer(sim
   SOURCES triangle_mesh.cc ray_scene.cc simulated_camera.cc cave.cc mesh_io.cc world.cc builtin_worlds.cc
           top_down.cc
-  DEPS coexplore_map embree assimp::assimp yaml-cpp stb TBB::tbb Eigen3::Eigen fmt::fmt)
+  DEPS coexplore_io coexplore_map embree assimp::assimp yaml-cpp stb TBB::tbb Eigen3::Eigen fmt::fmt)
 target_include_directories(coexplore_sim PRIVATE ${STB_INCLUDE_DIR})
 coexplore_layer_tests(sim
   SOURCES test/ray_scene_test.cc test/simulated_camera_test.cc test/world_test.cc test/world_file_test.cc)

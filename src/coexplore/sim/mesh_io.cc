@@ -62,30 +62,6 @@ TriangleMesh load_mesh(const std::filesystem::path& path, double scale) {
   return mesh;
 }
 
-void sim_detail::write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
-  namespace fs = std::filesystem;
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  std::random_device rd;
-  const fs::path tmp = dir / fmt::format(".{}.tmp{:x}", path.filename().string(), rd());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error(fmt::format("cannot write '{}'", tmp.string()));
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    f.flush();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error(fmt::format("cannot write '{}'", tmp.string()));
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("cannot rename into '{}': {}", path.string(), ec.message()));
-  }
-}
-
 std::string mesh_to_ply(const TriangleMesh& mesh) {
   static_assert(std::endian::native == std::endian::little, "PLY writer assumes a little-endian host");
   std::string out = fmt::format(

@@ -15,13 +15,6 @@ namespace coexplore {
 /// std::invalid_argument if it holds no triangles.
 TriangleMesh load_mesh(const std::filesystem::path& path, double scale = 1.0);
 
-namespace sim_detail {
-/// Writes `bytes` to `path` via a temporary in the same folder and a rename,
-/// so a reader never sees a partial file. Throws std::runtime_error on failure.
-/// (Local to sim until io/atomic_file.h is built; same contract.)
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
-}  // namespace sim_detail
-
 /// The mesh as a binary little-endian PLY (float vertices, int face lists).
 std::string mesh_to_ply(const TriangleMesh& mesh);
 

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "coexplore/io/atomic_file.h"
 #include "coexplore/map/roi_frustum.h"
 #include "coexplore/sensor/depth_camera.h"
 #include "coexplore/sim/mesh_io.h"
@@ -149,8 +150,8 @@ void write_world_files(const World& world, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
   const RayScene scene(world.mesh);
-  sim_detail::write_file_atomic(dir / "world.ply", mesh_to_ply(world.mesh));
-  sim_detail::write_file_atomic(dir / "world.png", encode_png(render_top_down(world, scene)));
+  write_file_atomic(dir / "world.ply", mesh_to_ply(world.mesh));
+  write_file_atomic(dir / "world.png", encode_png(render_top_down(world, scene)));
 }
 
 }  // namespace coexplore

@@ -9,6 +9,7 @@
 #include <string>
 #include <type_traits>
 
+#include "coexplore/io/atomic_file.h"
 #include "coexplore/sensor/frames.h"
 #include "coexplore/sim/mesh_io.h"
 #include "coexplore/sim/top_down.h"
@@ -78,7 +79,7 @@ TEST_F(WorldFile, LoadsAnObjNamedByAYaml) {
 TEST_F(WorldFile, StlAndPlyWorkToo) {
   TriangleMesh m;
   m.add_box(Eigen::AlignedBox3f(Eigen::Vector3f(0.1f, 0.1f, 0.1f), Eigen::Vector3f(9.9f, 7.9f, 2.9f)), true);
-  sim_detail::write_file_atomic(dir_ / "room.ply", mesh_to_ply(m));
+  write_file_atomic(dir_ / "room.ply", mesh_to_ply(m));
   write("ply.yaml", yaml("room.ply", "  position: [5, 2, 1.6]\n  yaw: 0\n"));
   const World w = load_world((dir_ / "ply.yaml").string());
   EXPECT_EQ(w.mesh.triangles.size(), 12u);
