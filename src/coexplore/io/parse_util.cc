@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <fmt/format.h>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -105,6 +106,14 @@ std::string lower(std::string_view s) {
   std::string r(s);
   for (char& c : r) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return r;
+}
+
+void write_xyz_body(std::ostream& out, std::span<const Eigen::Vector3f> points, bool ascii) {
+  if (ascii) {
+    for (const auto& p : points) out << fmt::format("{} {} {}\n", p.x(), p.y(), p.z());
+  } else {
+    for (const auto& p : points) out.write(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
+  }
 }
 
 }  // namespace coexplore::io_detail

@@ -2,12 +2,15 @@
 // Internal helpers shared by the file readers: whole-file loading, tokenising
 // and decoding of little-endian scalars. Not part of the public io API.
 
+#include <Eigen/Core>
 #include <bit>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <optional>
+#include <iosfwd>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,5 +50,9 @@ class TokenReader {
 
 /// Lower-cased copy.
 std::string lower(std::string_view s);
+
+/// Writes the points' x y z: one "x y z" text line each, or packed
+/// little-endian floats. The body shared by the PLY and PCD writers.
+void write_xyz_body(std::ostream& out, std::span<const Eigen::Vector3f> points, bool ascii);
 
 }  // namespace coexplore::io_detail

@@ -181,11 +181,7 @@ void write_pcd(std::ostream& out, std::span<const Eigen::Vector3f> points, PcdFo
          "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
       << "WIDTH " << points.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << points.size()
       << "\nDATA " << (format == PcdFormat::kAscii ? "ascii" : "binary") << "\n";
-  if (format == PcdFormat::kAscii) {
-    for (const auto& p : points) out << fmt::format("{} {} {}\n", p.x(), p.y(), p.z());
-  } else {
-    for (const auto& p : points) out.write(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
-  }
+  io_detail::write_xyz_body(out, points, format == PcdFormat::kAscii);
 }
 
 void write_pcd(const std::filesystem::path& path, std::span<const Eigen::Vector3f> points, PcdFormat format) {

@@ -218,11 +218,7 @@ void write_ply(std::ostream& out, std::span<const Eigen::Vector3f> points, PlyFo
   out << "ply\nformat " << (format == PlyFormat::kAscii ? "ascii" : "binary_little_endian")
       << " 1.0\ncomment written by coexplore\nelement vertex " << points.size()
       << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
-  if (format == PlyFormat::kAscii) {
-    for (const auto& p : points) out << fmt::format("{} {} {}\n", p.x(), p.y(), p.z());
-  } else {
-    for (const auto& p : points) out.write(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
-  }
+  io_detail::write_xyz_body(out, points, format == PlyFormat::kAscii);
 }
 
 void write_ply(const std::filesystem::path& path, std::span<const Eigen::Vector3f> points, PlyFormat format) {
