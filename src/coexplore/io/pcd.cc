@@ -159,10 +159,7 @@ PointCloud read_pcd(const std::filesystem::path& path) {
         cloud.points.emplace_back(float(xyz[0]), float(xyz[1]), float(xyz[2]));
       }
     }
-    for (const auto& p : cloud.points) cloud.nonfinite += !p.allFinite();
-    if (cloud.nonfinite == int64_t(cloud.points.size())) {
-      throw std::invalid_argument(fmt::format("point cloud has no finite points (all {} are NaN/inf)", cloud.nonfinite));
-    }
+    count_nonfinite_or_throw(cloud);
     return cloud;
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(fmt::format("{}: {}", path.string(), e.what()));

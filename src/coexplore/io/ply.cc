@@ -204,10 +204,7 @@ PointCloud read_ply(const std::filesystem::path& path) {
         cloud.points.emplace_back(float(xyz[0]), float(xyz[1]), float(xyz[2]));
       }
     }
-    for (const auto& p : cloud.points) cloud.nonfinite += !p.allFinite();
-    if (cloud.nonfinite == int64_t(cloud.points.size())) {
-      throw std::invalid_argument(fmt::format("point cloud has no finite points (all {} are NaN/inf)", cloud.nonfinite));
-    }
+    count_nonfinite_or_throw(cloud);
     return cloud;
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(fmt::format("{}: {}", path.string(), e.what()));
@@ -223,6 +220,14 @@ void write_ply(std::ostream& out, std::span<const Eigen::Vector3f> points, PlyFo
 
 void write_ply(const std::filesystem::path& path, std::span<const Eigen::Vector3f> points, PlyFormat format) {
   write_file_atomic(path, [&](std::ostream& out) { write_ply(out, points, format); });
+}
+
+void count_nonfinite_or_throw(PointCloud& cloud) {
+  cloud.nonfinite = 0;
+  for (const auto& p : cloud.points) cloud.nonfinite += !p.allFinite();
+  if (cloud.nonfinite == int64_t(cloud.points.size())) {
+    throw std::invalid_argument(fmt::format("point cloud has no finite points (all {} are NaN/inf)", cloud.nonfinite));
+  }
 }
 
 }  // namespace coexplore

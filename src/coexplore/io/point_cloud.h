@@ -19,6 +19,10 @@ struct PointCloud {
   int64_t nonfinite = 0;  ///< points with a NaN or infinite coordinate
 };
 
+/// Sets cloud.nonfinite; throws std::invalid_argument when no point is finite
+/// (the shared last step of every reader).
+void count_nonfinite_or_throw(PointCloud& cloud);
+
 enum class PlyFormat { kAscii, kBinaryLittleEndian };
 enum class PcdFormat { kAscii, kBinary };
 

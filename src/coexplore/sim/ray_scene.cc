@@ -12,6 +12,21 @@ namespace coexplore {
 
 namespace {
 
+// A ray from o along d over [tnear, tfar], with no hit yet.
+void init_ray(RTCRayHit& r, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float tnear, float tfar,
+              unsigned id) {
+  r.ray.org_x = o.x(); r.ray.org_y = o.y(); r.ray.org_z = o.z();
+  r.ray.dir_x = d.x(); r.ray.dir_y = d.y(); r.ray.dir_z = d.z();
+  r.ray.tnear = tnear;
+  r.ray.tfar = tfar;
+  r.ray.time = 0.0f;
+  r.ray.mask = ~0u;
+  r.ray.id = id;
+  r.ray.flags = 0;
+  r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
 void throw_on_error(RTCDevice device, const char* what) {
   const RTCError err = rtcGetDeviceError(device);
   if (err != RTC_ERROR_NONE) throw std::runtime_error(fmt::format("embree: {} failed (error {})", what, int(err)));
@@ -96,16 +111,7 @@ float RayScene::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
-  rh.ray.org_x = o.x(); rh.ray.org_y = o.y(); rh.ray.org_z = o.z();
-  rh.ray.dir_x = d.x(); rh.ray.dir_y = d.y(); rh.ray.dir_z = d.z();
-  rh.ray.tnear = tnear;
-  rh.ray.tfar = tfar;
-  rh.ray.time = 0.0f;
-  rh.ray.mask = ~0u;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  init_ray(rh, o, d, tnear, tfar, 0);
   rtcIntersect1(impl_->scene, &ctx, &rh);
   return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : rh.ray.tfar;
 }
@@ -131,17 +137,7 @@ void RayScene::cast_from(const Eigen::Vector3f& o, std::span<const Eigen::Vector
       const size_t m = std::min(kChunk, n - start);
       for (size_t j = 0; j < m; ++j) {
         const auto& d = dirs[start + j];
-        RTCRayHit& r = rh[j];
-        r.ray.org_x = o.x(); r.ray.org_y = o.y(); r.ray.org_z = o.z();
-        r.ray.dir_x = d.x(); r.ray.dir_y = d.y(); r.ray.dir_z = d.z();
-        r.ray.tnear = tnear;
-        r.ray.tfar = tfar;
-        r.ray.time = 0.0f;
-        r.ray.mask = ~0u;
-        r.ray.id = static_cast<unsigned>(j);
-        r.ray.flags = 0;
-        r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        init_ray(rh[j], o, d, tnear, tfar, static_cast<unsigned>(j));
       }
       rtcIntersect1M(impl_->scene, &ctx, rh, static_cast<unsigned>(m), sizeof(RTCRayHit));
       for (size_t j = 0; j < m; ++j) {
