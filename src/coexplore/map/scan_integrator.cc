@@ -15,7 +15,8 @@ namespace {
 // the same arithmetic and tie-breaking (so the same cells in the same order),
 // but no clipping and no bounds checks, since every cell lies between the two
 // end cells. Each axis steps exactly |last - first| times. The visitor gets
-// the linear index and the cell's integer offset from `ref`.
+// the linear index, the cell's integer offset from `ref` and the fraction of
+// the segment at which the walk enters the cell.
 template <class F>
 inline void walk_inside(const GridGeometry& g, const Eigen::Vector3d& start, const Eigen::Vector3d& end,
                         const CellIndex& ref, F&& f) {
@@ -50,7 +51,7 @@ inline void walk_inside(const GridGeometry& g, const Eigen::Vector3d& start, con
     idx_step[a] = step[a] * strides[a];
   }
   int64_t idx = g.linear(c);
-  f(idx, static_cast<const int*>(off));
+  f(idx, static_cast<const int*>(off), 0.0);
   // Scalars, and the axis choice as conditional moves: the choice is
   // unpredictable, so a branch per step costs more than computing all three.
   double tx = t_max[0], ty = t_max[1], tz = t_max[2];
@@ -62,7 +63,8 @@ inline void walk_inside(const GridGeometry& g, const Eigen::Vector3d& start, con
     const bool ax = xy & (tx < tz);
     const bool ay = !xy & (ty < tz);
     const bool az = !(ax | ay);
-    if ((ax ? tx : ay ? ty : tz) == kInf) return;  // as traverse_segment (denormal directions only)
+    const double t_enter = ax ? tx : ay ? ty : tz;
+    if (t_enter == kInf) return;  // as traverse_segment (denormal directions only)
     idx += ax ? idx_step[0] : ay ? idx_step[1] : idx_step[2];
     off[0] += ax ? step[0] : 0;
     off[1] += ay ? step[1] : 0;
@@ -73,7 +75,7 @@ inline void walk_inside(const GridGeometry& g, const Eigen::Vector3d& start, con
     tx = ax ? (lx == 0 ? kInf : tx + dx) : tx;
     ty = ay ? (ly == 0 ? kInf : ty + dy) : ty;
     tz = az ? (lz == 0 ? kInf : tz + dz) : tz;
-    f(idx, static_cast<const int*>(off));
+    f(idx, static_cast<const int*>(off), t_enter);
   }
 }
 
@@ -154,7 +156,8 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
     }
   }
 
-  // Pass 2: misses along every ray, and the distance update along hit rays.
+  // Pass 2: misses along every ray, and the distance update along hit rays
+  // (one walk per ray: the setup of a second walk behind the hit cost ~8%).
   // The walk to a point always ends in floor(point) (see traverse_segment), so
   // "every visited cell but the last" is exactly OctoMap's computeRayKeys set.
   // The end cell of a hit ray carries this scan's hit mark and is skipped by
@@ -181,33 +184,40 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
     const Eigen::Vector3d ray = p - origin;
     const double range = ray.norm();
     const int64_t hit = hit_cell_[k];
-    if (hit >= 0) {
+    if (hit >= 0 && dist && range > 0.0) {
+      // One walk from the origin to d_max behind the hit (eq. 1's extended
+      // ray): the cells before the hit cell are misses, every cell gets the
+      // distance. "Before" ends at the hit cell, or at the hit point's
+      // fraction of the segment should rounding step past that cell.
       const CellIndex hc = g.cell_of(p);
-      if (origin_inside) {
-        walk_inside(g, origin, p, hc, [&](int64_t idx, const int* o) {
-          miss(idx);
-          if (dist) lower_at(idx, o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+      const double k = options.distance_max / range;
+      const Eigen::Vector3d end = p + ray * k;
+      const double t_hit = 1.0 / (1.0 + k);
+      bool before = true;
+      auto visit = [&](int64_t idx, int d2, double t_enter) {
+        if (before && (idx == hit || t_enter >= t_hit)) before = false;
+        if (before) miss(idx);
+        lower_at(idx, d2);
+      };
+      if (origin_inside && g.contains(end)) {
+        walk_inside(g, origin, end, hc, [&](int64_t idx, const int* o, double t) {
+          visit(idx, o[0] * o[0] + o[1] * o[1] + o[2] * o[2], t);
         });
       } else {
-        traverse_segment(g, origin, p, [&](const CellIndex& c, int64_t idx, double, double) {
-          miss(idx);
-          if (dist) lower_at(idx, static_cast<int>((c - hc).squaredNorm()));
+        traverse_segment(g, origin, end, [&](const CellIndex& c, int64_t idx, double t, double) {
+          visit(idx, static_cast<int>((c - hc).squaredNorm()), t);
           return true;
         });
       }
-      if (dist && range > 0.0) {
-        // Eq. 1 behind the hit: extend the ray by distance_max.
-        const Eigen::Vector3d end = p + ray * (options.distance_max / range);
-        if (g.contains(end)) {
-          walk_inside(g, p, end, hc, [&](int64_t idx, const int* o) {
-            lower_at(idx, o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
-          });
-        } else {
-          traverse_segment(g, p, end, [&](const CellIndex& c, int64_t idx, double, double) {
-            lower_at(idx, static_cast<int>((c - hc).squaredNorm()));
-            return true;
-          });
-        }
+    } else if (hit >= 0) {
+      if (dist) lower_at(hit, 0);  // a zero-length ray: its cell is the hit
+      if (origin_inside) {
+        walk_inside(g, origin, p, CellIndex::Zero(), [&](int64_t idx, const int*, double) { miss(idx); });
+      } else {
+        traverse_segment(g, origin, p, [&](const CellIndex&, int64_t idx, double, double) {
+          miss(idx);
+          return true;
+        });
       }
     } else {
       // No return (or a return outside the map): clear up to the truncated end,
@@ -216,7 +226,7 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
       const bool end_inside = g.contains(end);
       const int64_t end_idx = end_inside ? g.linear(g.cell_of(end)) : -1;
       if (origin_inside && end_inside) {
-        walk_inside(g, origin, end, CellIndex::Zero(), [&](int64_t idx, const int*) {
+        walk_inside(g, origin, end, CellIndex::Zero(), [&](int64_t idx, const int*, double) {
           if (idx != end_idx) miss(idx);
         });
       } else {
