@@ -50,7 +50,6 @@ struct LogOddsMemo {
 struct Scratch {
   std::vector<RayCell> cells;
   std::vector<double> o, mu, o_roi, mu_roi;
-  std::vector<OaviCell> oavi;
   CsqmiScratch csqmi;
   LogOddsMemo memo;
 };
@@ -110,7 +109,6 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     s.mu.resize(cap);
     s.o_roi.resize(cap);
     s.mu_roi.resize(cap);
-    s.oavi.resize(cap);
   }
   const RayCaster caster(g, origin);
   ViewpointEvaluation ev;
@@ -121,36 +119,52 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     // A certain-occupied cell (o = 1) ends a CSQMI beam exactly: every later
     // event has probability 0, and the later cells' q_j factors cancel between
     // the formula's three terms. ROI-CSQMI's beam ends at such a cell only if it
-    // lies in the ROI (cells outside the ROI are not part of that beam).
+    // lies in the ROI (cells outside the ROI are not part of that beam). A
+    // certain-free cell (o = 0) is left out of both beams, bit for bit: its
+    // p and w are 0 and its q and 1 - o are 1, so it adds exact zeros to every
+    // sum and multiplies every product by exactly 1.
     size_t n_csqmi = 0, n_roi = 0;
     bool csqmi_open = mask.csqmi, roi_open = mask.roi_csqmi;
     bool csqmi_all_roi = true;  // every CSQMI cell in the ROI: both beams are the same
+    // OAVI's per-ray sums, in beam_oavi's order of operations (same bits).
+    OaviTerms t;
+    double pv = 1.0;
     for (size_t i = 0; i < n; ++i) {
       const int64_t idx = s.cells[i].index;
       const uint8_t f = flags[idx];
       const bool observed = f & OccupancyGrid::kObserved;
+      const bool roi = f & OccupancyGrid::kRoi;
       // An unknown cell has log-odds 0 exactly: o = 0.5, H = 1 bit.
       double o = 0.5, h = 1.0;
       if (observed) s.memo.lookup(log_odds[idx], o, h);
-      if (mask.csqmi && csqmi_open) {
+      if (mask.csqmi && csqmi_open && o != 0.0) {
         s.o[n_csqmi] = o;
         s.mu[n_csqmi++] = s.cells[i].mu;
         csqmi_open = o != 1.0;
-        csqmi_all_roi = csqmi_all_roi && (f & OccupancyGrid::kRoi);
+        csqmi_all_roi = csqmi_all_roi && roi;
       }
-      if (mask.roi_csqmi && roi_open && (f & OccupancyGrid::kRoi)) {
+      if (mask.roi_csqmi && roi_open && roi && o != 0.0) {
         s.o_roi[n_roi] = o;
         s.mu_roi[n_roi++] = s.cells[i].mu;
         roi_open = o != 1.0;
       }
       if (mask.oavi) {
-        s.oavi[i] = {o, h, bool(f & OccupancyGrid::kRoi), observed, double(dist[idx])};
+        const double ua = h * pv;
+        pv *= 1.0 - o;
+        const double iroi = oavi_roi_weight(roi, params.alpha_roi);
+        const double ipa = oavi_proximity_weight(observed, double(dist[idx]), range, params.alpha_pa);
+        t.uncertainty += ua;
+        t.roi += iroi;
+        t.proximity += ipa;
+        t.oavi += ua * iroi * ipa;
       } else if (!csqmi_open && !roi_open) {
         break;
       }
     }
+    // A beam of no cells (all certain free) is worth exactly 0, as beam_csqmi
+    // says; skipping the call keeps that.
     double beam_value = 0.0;
-    if (mask.csqmi) {
+    if (mask.csqmi && n_csqmi > 0) {
       beam_value = beam_csqmi({s.o.data(), n_csqmi}, {s.mu.data(), n_csqmi}, range, sigma, band, s.csqmi);
       ev.csqmi += beam_value;
     }
@@ -162,7 +176,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
       }
       ev.roi_csqmi += beam_value;
     }
-    if (mask.oavi) ev.oavi += beam_oavi({s.oavi.data(), n}, params.alpha_roi, params.alpha_pa, range);
+    if (mask.oavi) ev.oavi += t;
   }
   return ev;
 }
