@@ -1,5 +1,6 @@
 #include "coexplore/map/scan_integrator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -77,6 +78,19 @@ inline void walk_inside(const GridGeometry& g, const Eigen::Vector3d& start, con
     tz = az ? (lz == 0 ? kInf : tz + dz) : tz;
     f(idx, static_cast<const int*>(off), t_enter);
   }
+}
+
+// The fraction of the segment start -> end (start inside the grid) at which it
+// leaves the grid box.
+inline double exit_fraction(const GridGeometry& g, const Eigen::Vector3d& start, const Eigen::Vector3d& end) {
+  const Eigen::Vector3d d = end - start;
+  const Eigen::Vector3d lo = g.min(), hi = g.max();
+  double t = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] > 0.0) t = std::min(t, (hi[a] - start[a]) / d[a]);
+    if (d[a] < 0.0) t = std::min(t, (lo[a] - start[a]) / d[a]);
+  }
+  return t;
 }
 
 }  // namespace
@@ -192,15 +206,24 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
       const CellIndex hc = g.cell_of(p);
       const double k = options.distance_max / range;
       const Eigen::Vector3d end = p + ray * k;
-      const double t_hit = 1.0 / (1.0 + k);
+      double t_hit = 1.0 / (1.0 + k);
       bool before = true;
       auto visit = [&](int64_t idx, int d2, double t_enter) {
         if (before && (idx == hit || t_enter >= t_hit)) before = false;
         if (before) miss(idx);
         lower_at(idx, d2);
       };
-      if (origin_inside && g.contains(end)) {
-        walk_inside(g, origin, end, hc, [&](int64_t idx, const int* o, double t) {
+      // An extension leaving the grid is cut just before the border, so the
+      // fast walk serves it too (t rescaled to the cut segment).
+      double cut = 1.0;
+      if (origin_inside && !g.contains(end)) {
+        cut = exit_fraction(g, origin, end) * (1.0 - 1e-9);
+        if (cut > t_hit && g.contains(Eigen::Vector3d(origin + (end - origin) * cut))) t_hit /= cut;
+        else cut = 0.0;
+      }
+      if (origin_inside && cut > 0.0) {
+        const Eigen::Vector3d stop = cut == 1.0 ? end : Eigen::Vector3d(origin + (end - origin) * cut);
+        walk_inside(g, origin, stop, hc, [&](int64_t idx, const int* o, double t) {
           visit(idx, o[0] * o[0] + o[1] * o[1] + o[2] * o[2], t);
         });
       } else {
