@@ -7,96 +7,171 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace coexplore {
 
-double beam_csqmi(std::span<const double> o, std::span<const double> mu_in, double max_range,
-                  double sigma, double band_sigmas, CsqmiScratch& s) {
-  const size_t c = o.size();
-  if (c == 0) return 0.0;
-  const size_t n = c + 1;  // events e_1..e_C, then e_0 (no hit) at max range
-  if (s.p.size() < n) {
-    s.p.resize(n);
-    s.w.resize(n);
-    s.q.resize(n);
-    s.mu.resize(n);
+using detail::ExpTableFine;
+
+namespace {
+
+// Entries past the last event that the two-lane pair loop may read: mu far
+// beyond any band, p = v = 0.
+constexpr size_t kPad = 3;
+constexpr double kFarMu = 1e300;
+
+// Off-diagonal sums over pairs j < l with mu_l - mu_j <= cut, in passes of one
+// offset d = l - j each: A = sum p_j p_l K, B = sum (p_j v_l + v_j p_l) K. A
+// pass has a fixed trip count (no data-dependent branch per pair, which
+// mispredicted about once per cell), and the passes stop once no pair at the
+// next offset is within the band (mu sorted). K is exp_neg_band's table kernel
+// relative to K(0); the argument is clamped so that pairs beyond the band
+// index the table safely before being masked to 0.
+void band_pair_sums(const double* p, const double* v, const double* mu, size_t n, double inv4s2, double cut,
+                    double& sum_a, double& sum_b) {
+  const double c256 = inv4s2 * ExpTableFine::kPerUnit;
+  const double x_max = ExpTableFine::kMax * ExpTableFine::kPerUnit;
+  const double* table = detail::kExpTableFine.t;
+  double a_total = 0.0, b_total = 0.0;
+  for (size_t d = 1; d < n; ++d) {
+    const size_t m = n - d;  // pairs (j, j + d), j < m
+    double next_min;
+#if defined(__SSE2__)
+    // Two j per step (SSE2 is part of x86-64, so no extra flags).
+    __m128d a = _mm_setzero_pd(), b = _mm_setzero_pd(), nm = _mm_set1_pd(kFarMu);
+    const __m128d vc = _mm_set1_pd(c256), vcut = _mm_set1_pd(cut), vmax = _mm_set1_pd(x_max),
+                  vround = _mm_set1_pd(detail::kRoundMagic), one = _mm_set1_pd(1.0),
+                  k1 = _mm_set1_pd(detail::kBandC1), k2 = _mm_set1_pd(detail::kBandC2),
+                  k3 = _mm_set1_pd(detail::kBandC3);
+    const __m128i low = _mm_set1_epi64x(0xFFFF);
+    for (size_t j = 0; j < m; j += 2) {
+      const __m128d mj = _mm_loadu_pd(mu + j);
+      const __m128d dx = _mm_sub_pd(_mm_loadu_pd(mu + j + d), mj);
+      const __m128d x = _mm_min_pd(_mm_mul_pd(_mm_mul_pd(dx, dx), vc), vmax);
+      const __m128d y = _mm_add_pd(x, vround);
+      const __m128i k = _mm_and_si128(_mm_castpd_si128(y), low);
+      const __m128d r = _mm_sub_pd(x, _mm_sub_pd(y, vround));
+      __m128d poly = _mm_sub_pd(k2, _mm_mul_pd(r, k3));
+      poly = _mm_sub_pd(k1, _mm_mul_pd(r, poly));
+      poly = _mm_sub_pd(one, _mm_mul_pd(r, poly));
+      const int64_t k_lo = _mm_cvtsi128_si64(k), k_hi = _mm_cvtsi128_si64(_mm_unpackhi_epi64(k, k));
+      const __m128d t = _mm_loadh_pd(_mm_load_sd(table + k_lo), table + k_hi);
+      const __m128d kern = _mm_and_pd(_mm_mul_pd(t, poly), _mm_cmple_pd(dx, vcut));
+      const __m128d pj = _mm_loadu_pd(p + j), pl = _mm_loadu_pd(p + j + d);
+      const __m128d vj = _mm_loadu_pd(v + j), vl = _mm_loadu_pd(v + j + d);
+      const __m128d pk = _mm_mul_pd(pl, kern);
+      a = _mm_add_pd(a, _mm_mul_pd(pj, pk));
+      b = _mm_add_pd(b, _mm_add_pd(_mm_mul_pd(pj, _mm_mul_pd(vl, kern)), _mm_mul_pd(vj, pk)));
+      nm = _mm_min_pd(nm, _mm_sub_pd(_mm_loadu_pd(mu + j + d + 1), mj));
+    }
+    alignas(16) double la[2], lb[2], ln[2];
+    _mm_store_pd(la, a);
+    _mm_store_pd(lb, b);
+    _mm_store_pd(ln, nm);
+    a_total += la[0] + la[1];
+    b_total += lb[0] + lb[1];
+    next_min = std::min(ln[0], ln[1]);
+#else
+    double a = 0.0, b = 0.0;
+    next_min = kFarMu;
+    for (size_t j = 0; j < m; ++j) {
+      const double dx = mu[j + d] - mu[j];
+      const double kern = dx <= cut ? detail::exp_neg_band(std::min(dx * dx * inv4s2, ExpTableFine::kMax)) : 0.0;
+      a += p[j] * p[j + d] * kern;
+      b += (p[j] * v[j + d] + v[j] * p[j + d]) * kern;
+      next_min = std::min(next_min, mu[j + d + 1] - mu[j]);
+    }
+    a_total += a;
+    b_total += b;
+#endif
+    if (next_min > cut) break;
   }
-  double* p = s.p.data();
-  double* w = s.w.data();
-  double* q = s.q.data();
-  double* mu = s.mu.data();
-  // p(e_i) = o_i prod_{j<i} (1 - o_j); p(e_0) = prod (1 - o_j).
-  double free_so_far = 1.0;
-  for (size_t i = 0; i < c; ++i) {
-    const double oi = o[i];
-    p[i] = oi * free_so_far;
-    free_so_far *= 1.0 - oi;
-    q[i] = oi * oi + (1.0 - oi) * (1.0 - oi);
-    mu[i] = mu_in[i];
+  sum_a = a_total;
+  sum_b = b_total;
+}
+
+// The same sums over every pair within `cut` (infinite: every pair) with an
+// accurate exponential, for bands too wide for the table (> 8 sigma).
+template <class Exp>
+void wide_pair_sums(const double* p, const double* v, const double* mu, size_t n, double inv4s2, double cut,
+                    Exp exp_neg_x, double& sum_a, double& sum_b) {
+  double a = 0.0, b = 0.0;
+  for (size_t j = 0; j + 1 < n; ++j) {
+    const double pj = p[j], vj = v[j], mj = mu[j];
+    for (size_t l = j + 1; l < n; ++l) {
+      const double dx = mu[l] - mj;
+      if (dx > cut) break;
+      const double k = exp_neg_x(dx * dx * inv4s2);
+      a += pj * p[l] * k;
+      b += (pj * v[l] + p[l] * vj) * k;
+    }
   }
-  p[c] = free_so_far;
-  mu[c] = max_range;
-  // w_i = p(e_i)^2 prod_{j>i} q_j; w_0 = p(e_0)^2. Diagonal sums on the way.
-  w[c] = p[c] * p[c];
-  double s1 = w[c], s2 = p[c] * p[c], s3 = p[c] * w[c];
-  double q_suffix = 1.0;
-  for (size_t i = c; i-- > 0;) {
-    w[i] = p[i] * p[i] * q_suffix;
-    q_suffix *= q[i];
-    s1 += w[i];
+  sum_a = a;
+  sum_b = b;
+}
+
+}  // namespace
+
+CsqmiBeam csqmi_begin(CsqmiScratch& s, size_t max_cells) {
+  const size_t need = max_cells + 1 + kPad;  // cells, e_0, padding
+  if (s.p.size() < need) {
+    s.p.resize(need);
+    s.v.resize(need);
+    s.mu.resize(need);
+  }
+  CsqmiBeam b;
+  b.p = s.p.data();
+  b.v = s.v.data();
+  b.mu = s.mu.data();
+  return b;
+}
+
+double csqmi_finish(CsqmiBeam& beam, double max_range, double sigma, double band_sigmas) {
+  if (beam.n == 0) return 0.0;
+  double* p = beam.p;
+  double* v = beam.v;
+  double* mu = beam.mu;
+  // e_0: p = F_C, v = G_C, at max range; then the padding.
+  const size_t n = beam.n + 1;
+  p[n - 1] = beam.free;
+  v[n - 1] = beam.g;
+  mu[n - 1] = max_range;
+  for (size_t i = n; i < n + kPad; ++i) {
+    p[i] = 0.0;
+    v[i] = 0.0;
+    mu[i] = kFarMu;
+  }
+  // Diagonal terms (K(0) = 1 relative).
+  double s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    s1 += v[i];
     s2 += p[i] * p[i];
-    s3 += p[i] * w[i];
+    s3 += p[i] * v[i];
   }
-  const double q_all = q_suffix;
-  // Off-diagonal pairs j < l, both orders at once; K relative to K(0) because
-  // K(0) cancels between the three terms: I = log2(S1 * Qall * S2 / S3^2).
+  // K relative to K(0) because K(0) cancels between the three terms; so does
+  // Q_all (w = Q_all v): I = log2(S1 * Qall * S2 / S3^2) = log2(sum v * S2 / S3'^2).
   const double inv4s2 = 1.0 / (4.0 * sigma * sigma);
-  double s2_off = 0.0, s3_off = 0.0;
-  if (band_sigmas * band_sigmas * 0.25 < detail::ExpTable::kMax) {  // band <= 8 sigma: argument < 16
-    // For each j, the partner range l in (j, end) within the band (end never
-    // decreases with j, mu being sorted), then A = sum_l p_l K and B = sum_l
-    // w_l K, so that a pair costs one kernel value and two multiply-adds.
-    const double cut = band_sigmas * sigma;
-    size_t end = 1;
-    for (size_t j = 0; j + 1 < n; ++j) {
-      const double mj = mu[j];
-      if (end <= j) end = j + 1;
-      while (end < n && mu[end] - mj <= cut) ++end;
-      double a = 0.0, b = 0.0;
-      for (size_t l = j + 1; l < end; ++l) {
-        const double dx = mu[l] - mj;
-        const double k = detail::exp_neg_band(dx * dx * inv4s2);
-        a += p[l] * k;
-        b += w[l] * k;
-      }
-      s2_off += p[j] * a;
-      s3_off += p[j] * b + w[j] * a;
-    }
+  double off_a = 0.0, off_b = 0.0;
+  if (band_sigmas * band_sigmas * 0.25 < ExpTableFine::kMax) {  // band < 8 sigma: argument < 16
+    band_pair_sums(p, v, mu, n, inv4s2, band_sigmas * sigma, off_a, off_b);
   } else if (std::isfinite(band_sigmas) && band_sigmas <= 50.0) {  // kernel argument <= 625
-    const double cut = band_sigmas * sigma;
-    for (size_t j = 0; j + 1 < n; ++j) {
-      const double pj = p[j], wj = w[j], mj = mu[j];
-      for (size_t l = j + 1; l < n; ++l) {
-        const double dx = mu[l] - mj;
-        if (dx > cut) break;
-        const double k = detail::exp_neg(dx * dx * inv4s2);
-        s2_off += pj * p[l] * k;
-        s3_off += (pj * w[l] + p[l] * wj) * k;
-      }
-    }
+    wide_pair_sums(p, v, mu, n, inv4s2, band_sigmas * sigma, detail::exp_neg, off_a, off_b);
   } else {  // band off: every pair, with the library exp
-    for (size_t j = 0; j + 1 < n; ++j) {
-      const double pj = p[j], wj = w[j], mj = mu[j];
-      for (size_t l = j + 1; l < n; ++l) {
-        const double dx = mu[l] - mj;
-        const double k = std::exp(-dx * dx * inv4s2);
-        s2_off += pj * p[l] * k;
-        s3_off += (pj * w[l] + p[l] * wj) * k;
-      }
-    }
+    wide_pair_sums(p, v, mu, n, inv4s2, std::numeric_limits<double>::infinity(),
+                   [](double x) { return std::exp(-x); }, off_a, off_b);
   }
-  s2 += 2.0 * s2_off;
-  s3 += s3_off;
-  return std::log2(s1 * q_all * s2 / (s3 * s3));
+  s2 += 2.0 * off_a;
+  s3 += off_b;
+  return std::log2(s1 * s2 / (s3 * s3));
+}
+
+double beam_csqmi(std::span<const double> o, std::span<const double> mu, double max_range, double sigma,
+                  double band_sigmas, CsqmiScratch& scratch) {
+  CsqmiBeam beam = csqmi_begin(scratch, o.size());
+  for (size_t i = 0; i < o.size(); ++i) beam.add(o[i], csqmi_cell_factors(o[i]), mu[i]);
+  return csqmi_finish(beam, max_range, sigma, band_sigmas);
 }
 
 OaviTerms beam_oavi(std::span<const OaviCell> cells, double alpha_roi, double alpha_pa, double d_max) {

@@ -10,10 +10,51 @@
 
 namespace coexplore {
 
-/// Reusable work arrays of beam_csqmi, so that scoring allocates nothing per ray.
+/// Reusable work arrays of a CSQMI beam, so that scoring allocates nothing per ray.
 struct CsqmiScratch {
-  std::vector<double> p, w, q, mu;
+  std::vector<double> p, v, mu;
 };
+
+/// The per-cell factors of the forward CSQMI recursion: a = o^2 / q and
+/// b = (1 - o)^2 / q with q = o^2 + (1 - o)^2 (a + b = 1).
+struct CsqmiCellFactors {
+  double a, b;
+};
+
+/// The factors of a cell of occupancy probability o in [0, 1].
+inline CsqmiCellFactors csqmi_cell_factors(double o) {
+  const double q = o * o + (1.0 - o) * (1.0 - o);
+  return {o * o / q, (1.0 - o) * (1.0 - o) / q};
+}
+
+/// A CSQMI beam built cell by cell, front to back. With F_i = prod_{j<=i} (1 - o_j),
+/// Q_i = prod_{j<=i} q_j and G_i = F_i^2 / Q_i, it keeps p(e_i) = o_i F_{i-1} and
+/// v_i = w_i / Q_all = a_i G_{i-1} (v_0 = G_C for e_0), so no backward pass is
+/// needed; Q_all cancels between the formula's three terms. G never exceeds 1.
+struct CsqmiBeam {
+  double* p = nullptr;
+  double* v = nullptr;
+  double* mu = nullptr;
+  size_t n = 0;        ///< cells added so far
+  double free = 1.0;   ///< F: probability that no cell so far is occupied
+  double g = 1.0;      ///< G = F^2 / Q
+  /// Appends a cell of occupancy o (factors f = csqmi_cell_factors(o)) at distance mu_i.
+  void add(double o, CsqmiCellFactors f, double mu_i) {
+    p[n] = o * free;
+    v[n] = f.a * g;
+    mu[n] = mu_i;
+    ++n;
+    free *= 1.0 - o;
+    g *= f.b;
+  }
+};
+
+/// Starts a beam of at most max_cells cells in `scratch` (grown if needed).
+CsqmiBeam csqmi_begin(CsqmiScratch& scratch, size_t max_cells);
+
+/// CSQMI of the beam in bits (method.md section 4, see beam_csqmi); adds the
+/// no-hit event e_0 at max_range. An empty beam is 0.
+double csqmi_finish(CsqmiBeam& beam, double max_range, double sigma, double band_sigmas);
 
 /// CSQMI of one beam in bits, exactly the three-term formula of method.md
 /// section 4 (events e_1..e_C and e_0 at mu_0 = max_range, kernel K of variance

@@ -21,6 +21,7 @@ struct LogOddsMemo {
   static constexpr int kSize = 512;
   uint32_t key[kSize];
   double o[kSize], h[kSize];
+  CsqmiCellFactors f[kSize];
   ClampRule rule{0.0, 0.0, false};
   bool configured = false;
   void configure(const ClampRule& r) {
@@ -32,7 +33,7 @@ struct LogOddsMemo {
     configured = true;
     std::fill(std::begin(key), std::end(key), 0xFFFFFFFFu);  // a NaN: never a key
   }
-  void lookup(float l, double& out_o, double& out_h) {
+  void lookup(float l, double& out_o, double& out_h, CsqmiCellFactors& out_f) {
     const uint32_t bits = std::bit_cast<uint32_t>(l);
     const uint32_t slot = (bits * 2654435761u) >> 23;  // top 9 bits
     if (key[slot] != bits) {
@@ -40,17 +41,18 @@ struct LogOddsMemo {
       const CellOccupancy c = cell_occupancy(l, rule);
       o[slot] = c.o;
       h[slot] = c.entropy;
+      f[slot] = csqmi_cell_factors(c.o);
     }
     out_o = o[slot];
     out_h = h[slot];
+    out_f = f[slot];
   }
 };
 
 // Per-thread work arrays, grown once and reused: scoring allocates nothing per ray.
 struct Scratch {
   std::vector<RayCell> cells;
-  std::vector<double> o, mu, o_roi, mu_roi;
-  CsqmiScratch csqmi;
+  CsqmiScratch csqmi, roi_csqmi;
   LogOddsMemo memo;
 };
 
@@ -105,10 +107,6 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
   const size_t cap = RayCaster::max_ray_cells(g, range);
   if (s.cells.size() < cap) {
     s.cells.resize(cap);
-    s.o.resize(cap);
-    s.mu.resize(cap);
-    s.o_roi.resize(cap);
-    s.mu_roi.resize(cap);
   }
   const RayCaster caster(g, origin);
   ViewpointEvaluation ev;
@@ -123,7 +121,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     // certain-free cell (o = 0) is left out of both beams, bit for bit: its
     // p and w are 0 and its q and 1 - o are 1, so it adds exact zeros to every
     // sum and multiplies every product by exactly 1.
-    size_t n_csqmi = 0, n_roi = 0;
+    CsqmiBeam beam = csqmi_begin(s.csqmi, n), roi_beam = csqmi_begin(s.roi_csqmi, n);
     bool csqmi_open = mask.csqmi, roi_open = mask.roi_csqmi;
     bool csqmi_all_roi = true;  // every CSQMI cell in the ROI: both beams are the same
     // OAVI's per-ray sums, in beam_oavi's order of operations (same bits).
@@ -136,16 +134,15 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
       const bool roi = f & OccupancyGrid::kRoi;
       // An unknown cell has log-odds 0 exactly: o = 0.5, H = 1 bit.
       double o = 0.5, h = 1.0;
-      if (observed) s.memo.lookup(log_odds[idx], o, h);
+      CsqmiCellFactors cf{0.5, 0.5};
+      if (observed) s.memo.lookup(log_odds[idx], o, h, cf);
       if (mask.csqmi && csqmi_open && o != 0.0) {
-        s.o[n_csqmi] = o;
-        s.mu[n_csqmi++] = s.cells[i].mu;
+        beam.add(o, cf, s.cells[i].mu);
         csqmi_open = o != 1.0;
         csqmi_all_roi = csqmi_all_roi && roi;
       }
       if (mask.roi_csqmi && roi_open && roi && o != 0.0) {
-        s.o_roi[n_roi] = o;
-        s.mu_roi[n_roi++] = s.cells[i].mu;
+        roi_beam.add(o, cf, s.cells[i].mu);
         roi_open = o != 1.0;
       }
       if (mask.oavi) {
@@ -164,15 +161,15 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     // A beam of no cells (all certain free) is worth exactly 0, as beam_csqmi
     // says; skipping the call keeps that.
     double beam_value = 0.0;
-    if (mask.csqmi && n_csqmi > 0) {
-      beam_value = beam_csqmi({s.o.data(), n_csqmi}, {s.mu.data(), n_csqmi}, range, sigma, band, s.csqmi);
+    if (mask.csqmi && beam.n > 0) {
+      beam_value = csqmi_finish(beam, range, sigma, band);
       ev.csqmi += beam_value;
     }
-    if (mask.roi_csqmi && n_roi > 0) {
+    if (mask.roi_csqmi && roi_beam.n > 0) {
       // When the ROI beam is the CSQMI beam (same cells in the same order), its
       // value is the same computation: reuse it (exact).
-      if (!(mask.csqmi && csqmi_all_roi && n_roi == n_csqmi)) {
-        beam_value = beam_csqmi({s.o_roi.data(), n_roi}, {s.mu_roi.data(), n_roi}, range, sigma, band, s.csqmi);
+      if (!(mask.csqmi && csqmi_all_roi && roi_beam.n == beam.n)) {
+        beam_value = csqmi_finish(roi_beam, range, sigma, band);
       }
       ev.roi_csqmi += beam_value;
     }

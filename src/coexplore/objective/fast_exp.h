@@ -62,9 +62,11 @@ inline double exp_neg_small(double x) {
   return kExpTable.t[k] * p;
 }
 
-// e^-x for 0 <= x < 16 from a table of e^(-k/256) and a degree-3 Taylor factor
-// e^-r, 0 <= r < 1/256: truncation r^4/24 < 1e-11 relative (tested), in
-// half the multiplications of exp_neg_small. The CSQMI band loop's kernel.
+// e^-x for 0 <= x <= 16 from a table of e^(-k/256), k = 256 x rounded to
+// nearest, and a degree-3 Taylor factor e^-r, |r| <= 1/512: truncation
+// r^4/24 < 7e-13 relative (tested). Rounding by adding 1.5 * 2^52 leaves k in
+// the low mantissa bits, cheaper than two int/double conversions, and works
+// the same on two SSE2 lanes. The CSQMI band loop's kernel.
 struct ExpTableFine {
   static constexpr int kPerUnit = 256;
   static constexpr double kMax = 16.0;
@@ -75,11 +77,18 @@ struct ExpTableFine {
 };
 inline const ExpTableFine kExpTableFine;
 
-/// e^-x for 0 <= x < ExpTableFine::kMax, relative error below 1e-11.
+/// 1.5 * 2^52: y = x + kRoundMagic rounds x (0 <= x < 2^51) to an integer held in y's low bits.
+inline constexpr double kRoundMagic = 6755399441055744.0;
+/// e^-(r/256) = 1 - r (kBandC1 - r (kBandC2 - r kBandC3)) to third order in r.
+inline constexpr double kBandC1 = 1.0 / 256.0, kBandC2 = 0.5 / 65536.0, kBandC3 = 1.0 / (6.0 * 16777216.0);
+
+/// e^-x for 0 <= x <= ExpTableFine::kMax, relative error below 1e-12.
 inline double exp_neg_band(double x) {
-  const int k = static_cast<int>(x * ExpTableFine::kPerUnit);
-  const double r = x - k * (1.0 / ExpTableFine::kPerUnit);
-  const double p = 1.0 - r * (1.0 - r * (0.5 - r * (1.0 / 6.0)));
+  const double x256 = x * ExpTableFine::kPerUnit;
+  const double y = x256 + kRoundMagic;
+  const uint64_t k = std::bit_cast<uint64_t>(y) & 0xFFFF;
+  const double r = x256 - (y - kRoundMagic);
+  const double p = 1.0 - r * (kBandC1 - r * (kBandC2 - r * kBandC3));
   return kExpTableFine.t[k] * p;
 }
 
