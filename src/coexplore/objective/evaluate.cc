@@ -105,15 +105,14 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
   Scratch& s = thread_scratch();
   s.memo.configure(ClampRule::from(params));
   const size_t cap = RayCaster::max_ray_cells(g, range);
-  if (s.cells.size() < cap) {
-    s.cells.resize(cap);
-  }
+  if (s.cells.size() < 2 * cap) s.cells.resize(2 * cap);
+  RayCell* const cells_a = s.cells.data();
+  RayCell* const cells_b = cells_a + cap;
   const RayCaster caster(g, origin);
   ViewpointEvaluation ev;
-  for (const Eigen::Vector3d& d_ray : rays.directions) {
-    const Eigen::Vector3d dir = rays.world_frame ? d_ray : Eigen::Vector3d(rot * d_ray);
-    const size_t n = caster.cast(dir, range, s.cells.data());
-    if (n == 0) continue;
+  // One ray's cells into every selected objective, rays in pattern order.
+  auto add_ray = [&](const RayCell* cells, size_t n) {
+    if (n == 0) return;
     // A certain-occupied cell (o = 1) ends a CSQMI beam exactly: every later
     // event has probability 0, and the later cells' q_j factors cancel between
     // the formula's three terms. ROI-CSQMI's beam ends at such a cell only if it
@@ -128,7 +127,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     OaviTerms t;
     double pv = 1.0;
     for (size_t i = 0; i < n; ++i) {
-      const int64_t idx = s.cells[i].index;
+      const int64_t idx = cells[i].index;
       const uint8_t f = flags[idx];
       const bool observed = f & OccupancyGrid::kObserved;
       const bool roi = f & OccupancyGrid::kRoi;
@@ -137,12 +136,12 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
       CsqmiCellFactors cf{0.5, 0.5};
       if (observed) s.memo.lookup(log_odds[idx], o, h, cf);
       if (mask.csqmi && csqmi_open && o != 0.0) {
-        beam.add(o, cf, s.cells[i].mu);
+        beam.add(o, cf, cells[i].mu);
         csqmi_open = o != 1.0;
         csqmi_all_roi = csqmi_all_roi && roi;
       }
       if (mask.roi_csqmi && roi_open && roi && o != 0.0) {
-        roi_beam.add(o, cf, s.cells[i].mu);
+        roi_beam.add(o, cf, cells[i].mu);
         roi_open = o != 1.0;
       }
       if (mask.oavi) {
@@ -174,7 +173,18 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
       ev.roi_csqmi += beam_value;
     }
     if (mask.oavi) ev.oavi += t;
+  };
+  // Rays cast two at a time (RayCaster::cast2), then scored one after the other.
+  const auto& dirs = rays.directions;
+  auto world_dir = [&](size_t k) { return rays.world_frame ? dirs[k] : Eigen::Vector3d(rot * dirs[k]); };
+  size_t k = 0;
+  for (; k + 1 < dirs.size(); k += 2) {
+    size_t na = 0, nb = 0;
+    caster.cast2(world_dir(k), world_dir(k + 1), range, cells_a, cells_b, na, nb);
+    add_ray(cells_a, na);
+    add_ray(cells_b, nb);
   }
+  if (k < dirs.size()) add_ray(cells_a, caster.cast(world_dir(k), range, cells_a));
   return ev;
 }
 

@@ -6,6 +6,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace coexplore {
 
 RayPattern camera_ray_pattern(double hfov, double vfov, double spacing) {
@@ -55,6 +59,89 @@ RayCaster::RayCaster(const GridGeometry& g, const Eigen::Vector3d& origin)
     stride_[a] = g.strides()[a];
   }
   index_ = g.linear(c);
+}
+
+void RayCaster::cast2(const Eigen::Vector3d& dir0, const Eigen::Vector3d& dir1, double max_range, RayCell* out0,
+                      RayCell* out1, size_t& n0, size_t& n1) const {
+  Walk w0 = start(dir0), w1 = start(dir1);
+  const bool alive0 = leave_origin(w0, max_range), alive1 = leave_origin(w1, max_range);
+#if defined(__SSE2__)
+  if (alive0 && alive1) {
+    // Lane 0 is ray 0, lane 1 ray 1; the same operations as walk(), as masks:
+    // min(a, b) = a < b ? a : b is minpd, a "? dt : 0" is an and.
+    __m128d tx = _mm_set_pd(w1.t[0], w0.t[0]), ty = _mm_set_pd(w1.t[1], w0.t[1]),
+            tz = _mm_set_pd(w1.t[2], w0.t[2]);
+    const __m128d dtx = _mm_set_pd(w1.dt[0], w0.dt[0]), dty = _mm_set_pd(w1.dt[1], w0.dt[1]),
+                  dtz = _mm_set_pd(w1.dt[2], w0.dt[2]);
+    const __m128i dix = _mm_set_epi64x(w1.di[0], w0.di[0]), diy = _mm_set_epi64x(w1.di[1], w0.di[1]),
+                  diz = _mm_set_epi64x(w1.di[2], w0.di[2]);
+    __m128i lx = _mm_set_epi64x(w1.left[0], w0.left[0]), ly = _mm_set_epi64x(w1.left[1], w0.left[1]),
+            lz = _mm_set_epi64x(w1.left[2], w0.left[2]);
+    __m128i idx = _mm_set_epi64x(w1.idx, w0.idx);
+    __m128d t_enter = _mm_set_pd(w1.t_enter, w0.t_enter);
+    const __m128d range = _mm_set1_pd(max_range), half = _mm_set1_pd(0.5);
+    const __m128d all = _mm_castsi128_pd(_mm_set1_epi64x(-1));
+    size_t n = 0;
+    int done;
+    for (;;) {
+      const __m128d x_lt_y = _mm_cmplt_pd(tx, ty);
+      const __m128d t_xy = _mm_min_pd(tx, ty);
+      const __m128d xy_lt_z = _mm_cmplt_pd(t_xy, tz);
+      const __m128d t_next = _mm_min_pd(t_xy, tz);
+      const __m128i mu = _mm_castpd_si128(_mm_mul_pd(half, _mm_add_pd(t_enter, _mm_min_pd(t_next, range))));
+      static_assert(sizeof(RayCell) == 16);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out0 + n), _mm_unpacklo_epi64(idx, mu));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out1 + n), _mm_unpackhi_epi64(idx, mu));
+      ++n;
+      const __m128d ax = _mm_and_pd(xy_lt_z, x_lt_y), ay = _mm_andnot_pd(x_lt_y, xy_lt_z),
+                    az = _mm_andnot_pd(xy_lt_z, all);
+      const __m128i iax = _mm_castpd_si128(ax), iay = _mm_castpd_si128(ay), iaz = _mm_castpd_si128(az);
+      // A chosen axis's count goes 0 -> -1 when the next cell is outside the grid.
+      lx = _mm_add_epi64(lx, iax);
+      ly = _mm_add_epi64(ly, iay);
+      lz = _mm_add_epi64(lz, iaz);
+      const __m128d outside = _mm_castsi128_pd(_mm_or_si128(lx, _mm_or_si128(ly, lz)));
+      done = _mm_movemask_pd(_mm_or_pd(_mm_cmpge_pd(t_next, range), outside));
+      idx = _mm_add_epi64(idx, _mm_or_si128(_mm_and_si128(iax, dix),
+                                            _mm_or_si128(_mm_and_si128(iay, diy), _mm_and_si128(iaz, diz))));
+      tx = _mm_add_pd(tx, _mm_and_pd(ax, dtx));
+      ty = _mm_add_pd(ty, _mm_and_pd(ay, dty));
+      tz = _mm_add_pd(tz, _mm_and_pd(az, dtz));
+      t_enter = t_next;
+      if (done) break;
+    }
+    // A ray still inside continues alone from its stepped state.
+    alignas(16) double t[3][2], te[2];
+    alignas(16) int64_t l[3][2], ix[2];
+    _mm_store_pd(t[0], tx);
+    _mm_store_pd(t[1], ty);
+    _mm_store_pd(t[2], tz);
+    _mm_store_pd(te, t_enter);
+    _mm_store_si128(reinterpret_cast<__m128i*>(l[0]), lx);
+    _mm_store_si128(reinterpret_cast<__m128i*>(l[1]), ly);
+    _mm_store_si128(reinterpret_cast<__m128i*>(l[2]), lz);
+    _mm_store_si128(reinterpret_cast<__m128i*>(ix), idx);
+    Walk* w[2] = {&w0, &w1};
+    RayCell* out[2] = {out0, out1};
+    size_t* count[2] = {&n0, &n1};
+    for (int k = 0; k < 2; ++k) {
+      if (done & (1 << k)) {
+        *count[k] = n;
+        continue;
+      }
+      for (int a = 0; a < 3; ++a) {
+        w[k]->t[a] = t[a][k];
+        w[k]->left[a] = l[a][k];
+      }
+      w[k]->idx = ix[k];
+      w[k]->t_enter = te[k];
+      *count[k] = walk(*w[k], max_range, out[k], n);
+    }
+    return;
+  }
+#endif
+  n0 = alive0 ? walk(w0, max_range, out0, 0) : 0;
+  n1 = alive1 ? walk(w1, max_range, out1, 0) : 0;
 }
 
 }  // namespace coexplore

@@ -3,7 +3,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "coexplore/map/grid_geometry.h"
@@ -68,57 +70,98 @@ class RayCaster {
     return static_cast<size_t>(3.0 * (max_range / g.resolution() + 2.0)) + 4;
   }
 
+  /// Writes the cells of the ray along unit `dir` out to `max_range` to `out`
+  /// (max_ray_cells entries) and returns their number.
   size_t cast(const Eigen::Vector3d& dir, double max_range, RayCell* out) const {
-    // Per axis: next boundary crossing t, its spacing, the linear-index step and
-    // the crossings left before the ray leaves the grid. Scalars, so that the
-    // loop keeps them in registers: indexing arrays by the chosen axis sent the
-    // loop-carried t through memory (store forwarding on every cell).
+    Walk w = start(dir);
+    if (!leave_origin(w, max_range)) return 0;
+    return walk(w, max_range, out, 0);
+  }
+
+  /// Casts two rays at once, bit for bit as two cast() calls: while both are
+  /// inside, one SSE2 instruction steps both, so the two dependency chains of
+  /// the walk overlap. Writes n0 and n1 cells to out0 and out1.
+  void cast2(const Eigen::Vector3d& dir0, const Eigen::Vector3d& dir1, double max_range, RayCell* out0,
+             RayCell* out1, size_t& n0, size_t& n1) const;
+
+ private:
+  // The state of one ray's walk: per axis the next boundary crossing t, its
+  // spacing, the linear-index step and the crossings left before the ray
+  // leaves the grid; the current cell and the t at which the ray entered it.
+  struct Walk {
     double t[3], dt[3];
-    int64_t di[3];
-    int left[3];
+    int64_t di[3], left[3];
+    int64_t idx;
+    double t_enter;
+  };
+
+  Walk start(const Eigen::Vector3d& dir) const {
+    Walk w;
     for (int a = 0; a < 3; ++a) {
       const double d = dir[a];
       if (d > 0.0) {
-        t[a] = (lo_[a] + (cell_[a] + 1) * res_ - origin_[a]) / d;
-        dt[a] = res_ / d;
-        di[a] = stride_[a];
-        left[a] = dims_[a] - 1 - cell_[a];
+        w.t[a] = (lo_[a] + (cell_[a] + 1) * res_ - origin_[a]) / d;
+        w.dt[a] = res_ / d;
+        w.di[a] = stride_[a];
+        w.left[a] = dims_[a] - 1 - cell_[a];
       } else if (d < 0.0) {
-        t[a] = (lo_[a] + cell_[a] * res_ - origin_[a]) / d;
-        dt[a] = -res_ / d;
-        di[a] = -stride_[a];
-        left[a] = cell_[a];
+        w.t[a] = (lo_[a] + cell_[a] * res_ - origin_[a]) / d;
+        w.dt[a] = -res_ / d;
+        w.di[a] = -stride_[a];
+        w.left[a] = cell_[a];
       } else {
-        t[a] = std::numeric_limits<double>::infinity();
-        dt[a] = 0.0;
-        di[a] = 0;
-        left[a] = std::numeric_limits<int>::max();
+        w.t[a] = std::numeric_limits<double>::infinity();
+        w.dt[a] = 0.0;
+        w.di[a] = 0;
+        w.left[a] = std::numeric_limits<int64_t>::max();
       }
     }
-    double tx = t[0], ty = t[1], tz = t[2];
-    const double dtx = dt[0], dty = dt[1], dtz = dt[2];
-    int lx = left[0], ly = left[1], lz = left[2];
-    int64_t idx = index_;
-    size_t n = 0;
-    double t_enter = 0.0;
-    bool emit = false;  // the origin's own cell is not emitted
+    w.idx = index_;
+    w.t_enter = 0.0;
+    return w;
+  }
+
+  // Steps out of the origin's cell (which is not emitted); false when the ray
+  // ends inside it (max range reached or the next cell outside the grid).
+  static bool leave_origin(Walk& w, double max_range) {
+    const bool x_lt_y = w.t[0] < w.t[1];
+    const double t_xy = x_lt_y ? w.t[0] : w.t[1];
+    const bool xy_lt_z = t_xy < w.t[2];
+    const double t_next = xy_lt_z ? t_xy : w.t[2];
+    if (t_next >= max_range) return false;
+    const int a = xy_lt_z ? (x_lt_y ? 0 : 1) : 2;
+    if (w.left[a] == 0) return false;
+    --w.left[a];
+    w.idx += w.di[a];
+    w.t[a] += w.dt[a];
+    w.t_enter = t_next;
+    return true;
+  }
+
+  // Emits cells from the current one on, starting at out[n]; returns the count.
+  static size_t walk(Walk& w, double max_range, RayCell* out, size_t n) {
+    // Scalars, so that the loop keeps them in registers: indexing arrays by the
+    // chosen axis sent the loop-carried t through memory (store forwarding on every cell).
+    double tx = w.t[0], ty = w.t[1], tz = w.t[2];
+    const double dtx = w.dt[0], dty = w.dt[1], dtz = w.dt[2];
+    int64_t lx = w.left[0], ly = w.left[1], lz = w.left[2];
+    int64_t idx = w.idx;
+    double t_enter = w.t_enter;
     for (;;) {
-      // Branch-free argmin (ties go to the later axis, as before): the axis
-      // sequence is data-dependent, so branches here mispredict about every other cell.
+      // Ties go to the later axis.
       const bool x_lt_y = tx < ty;
       const double t_xy = x_lt_y ? tx : ty;
       const bool xy_lt_z = t_xy < tz;
       const double t_next = xy_lt_z ? t_xy : tz;
-      if (emit) out[n++] = {idx, 0.5 * (t_enter + std::min(t_next, max_range))};
-      emit = true;
+      out[n++] = {idx, 0.5 * (t_enter + std::min(t_next, max_range))};
       if (t_next >= max_range) break;
       const bool ax = xy_lt_z && x_lt_y, ay = xy_lt_z && !x_lt_y, az = !xy_lt_z;
-      const int l = ax ? lx : ay ? ly : lz;
+      const int64_t l = ax ? lx : ay ? ly : lz;
       if (l == 0) break;  // the next cell is outside the grid
       lx -= ax;
       ly -= ay;
       lz -= az;
-      idx += ax ? di[0] : ay ? di[1] : di[2];
+      idx += ax ? w.di[0] : ay ? w.di[1] : w.di[2];
       tx += ax ? dtx : 0.0;
       ty += ay ? dty : 0.0;
       tz += az ? dtz : 0.0;
@@ -127,7 +170,6 @@ class RayCaster {
     return n;
   }
 
- private:
   Eigen::Vector3d origin_, lo_;
   double res_;
   int cell_[3], dims_[3];

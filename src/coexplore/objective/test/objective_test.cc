@@ -102,6 +102,43 @@ TEST(CastRay, FastCasterMatchesTheReferenceTraversal) {
   }
 }
 
+TEST(CastRay, PairedCastIsBitForBitTwoSingleCasts) {
+  // cast2 steps two rays on SSE2 lanes until one ends: same cells, same mu bits,
+  // whichever ray is longer, for rays ending inside the origin's cell too.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const GridGeometry& g : {small_geometry(), GridGeometry::Planar({0, 0}, {4, 4}, 0.1)}) {
+    const size_t cap = RayCaster::max_ray_cells(g, 4.0);
+    std::vector<RayCell> a(cap), b(cap), ref_a(cap), ref_b(cap);
+    for (int k = 0; k < 500; ++k) {
+      Eigen::Vector3d o(g.min() + (g.max() - g.min()).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng))));
+      if (g.is_planar()) o.z() = 0.05;
+      auto random_dir = [&] {
+        Eigen::Vector3d d(2 * u(rng) - 1, 2 * u(rng) - 1, g.is_planar() ? 0.0 : 2 * u(rng) - 1);
+        if (k % 7 == 0) d.x() = 0.0;  // axis-parallel components
+        if (d.norm() < 1e-3) d = Eigen::Vector3d::UnitY();
+        return Eigen::Vector3d(d.normalized());
+      };
+      const Eigen::Vector3d d0 = random_dir(), d1 = random_dir();
+      const double range = k % 5 == 0 ? 0.01 * u(rng) : 0.05 + 3.9 * u(rng);
+      const RayCaster caster(g, o);
+      size_t n0 = 0, n1 = 0;
+      caster.cast2(d0, d1, range, a.data(), b.data(), n0, n1);
+      const size_t r0 = caster.cast(d0, range, ref_a.data()), r1 = caster.cast(d1, range, ref_b.data());
+      ASSERT_EQ(n0, r0) << k;
+      ASSERT_EQ(n1, r1) << k;
+      for (size_t i = 0; i < n0; ++i) {
+        EXPECT_EQ(a[i].index, ref_a[i].index) << k << " " << i;
+        EXPECT_EQ(a[i].mu, ref_a[i].mu) << k << " " << i;
+      }
+      for (size_t i = 0; i < n1; ++i) {
+        EXPECT_EQ(b[i].index, ref_b[i].index) << k << " " << i;
+        EXPECT_EQ(b[i].mu, ref_b[i].mu) << k << " " << i;
+      }
+    }
+  }
+}
+
 TEST(Objectives, KnownCellsScoreFarBelowUnknownCells) {
   const GridGeometry g = small_geometry();
   const OccupancyGrid unknown = filled(g, false, true), known = filled(g, true, true);
