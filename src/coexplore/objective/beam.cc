@@ -17,9 +17,9 @@ using detail::ExpTableFine;
 
 namespace {
 
-// Entries past the last event that the two-lane pair loop may read: mu far
-// beyond any band, p = v = 0.
-constexpr size_t kPad = 3;
+// The padding past the last event (kCsqmiPad entries, read by the two-lane
+// pair loop): mu far beyond any band, p = v = 0.
+constexpr size_t kPad = kCsqmiPad;
 constexpr double kFarMu = 1e300;
 
 // Off-diagonal sums over pairs j < l with mu_l - mu_j <= cut, in passes of one
@@ -113,20 +113,6 @@ void wide_pair_sums(const double* p, const double* v, const double* mu, size_t n
 }
 
 }  // namespace
-
-CsqmiBeam csqmi_begin(CsqmiScratch& s, size_t max_cells) {
-  const size_t need = max_cells + 1 + kPad;  // cells, e_0, padding
-  if (s.p.size() < need) {
-    s.p.resize(need);
-    s.v.resize(need);
-    s.mu.resize(need);
-  }
-  CsqmiBeam b;
-  b.p = s.p.data();
-  b.v = s.v.data();
-  b.mu = s.mu.data();
-  return b;
-}
 
 double csqmi_finish(CsqmiBeam& beam, double max_range, double sigma, double band_sigmas) {
   if (beam.n == 0) return 0.0;

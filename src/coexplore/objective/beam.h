@@ -49,8 +49,23 @@ struct CsqmiBeam {
   }
 };
 
+/// Entries past a beam's last event that csqmi_finish's pair loop reads (padding).
+inline constexpr size_t kCsqmiPad = 3;
+
 /// Starts a beam of at most max_cells cells in `scratch` (grown if needed).
-CsqmiBeam csqmi_begin(CsqmiScratch& scratch, size_t max_cells);
+inline CsqmiBeam csqmi_begin(CsqmiScratch& scratch, size_t max_cells) {
+  const size_t need = max_cells + 1 + kCsqmiPad;  // cells, e_0, padding
+  if (scratch.p.size() < need) {
+    scratch.p.resize(need);
+    scratch.v.resize(need);
+    scratch.mu.resize(need);
+  }
+  CsqmiBeam b;
+  b.p = scratch.p.data();
+  b.v = scratch.v.data();
+  b.mu = scratch.mu.data();
+  return b;
+}
 
 /// CSQMI of the beam in bits (method.md section 4, see beam_csqmi); adds the
 /// no-hit event e_0 at max_range. An empty beam is 0.

@@ -120,7 +120,9 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     // certain-free cell (o = 0) is left out of both beams, bit for bit: its
     // p and w are 0 and its q and 1 - o are 1, so it adds exact zeros to every
     // sum and multiplies every product by exactly 1.
-    CsqmiBeam beam = csqmi_begin(s.csqmi, n), roi_beam = csqmi_begin(s.roi_csqmi, n);
+    CsqmiBeam beam, roi_beam;
+    if (mask.csqmi) beam = csqmi_begin(s.csqmi, n);
+    if (mask.roi_csqmi) roi_beam = csqmi_begin(s.roi_csqmi, n);
     bool csqmi_open = mask.csqmi, roi_open = mask.roi_csqmi;
     bool csqmi_all_roi = true;  // every CSQMI cell in the ROI: both beams are the same
     // OAVI's per-ray sums, in beam_oavi's order of operations (same bits).
