@@ -38,6 +38,7 @@ PlannerConfig PlannerConfig::PaperHw() {
 const char* to_string(PlanOutcome outcome) {
   switch (outcome) {
     case PlanOutcome::kBest: return "best";
+    case PlanOutcome::kUninformative: return "uninformative";
     case PlanOutcome::kFallbackTurn: return "fallback_turn";
     case PlanOutcome::kFallbackHover: return "fallback_hover";
     case PlanOutcome::kNoSafeMotion: return "no_safe_motion";
@@ -101,14 +102,32 @@ PlanResult Planner::plan(const OccupancyGrid& map, const RobotState& state,
   if (best >= 0 && best_score > config_.min_informative_score) {
     out.chosen = best;
     out.outcome = PlanOutcome::kBest;
+  } else if (best >= 0 && config_.when_uninformative == UninformativePolicy::kStraight) {
+    double best_key[2] = {std::numeric_limits<double>::infinity(), 0.0};
+    for (int i = 0; i < out.num_forward; ++i) {
+      const CandidateEvaluation& e = out.candidates[i];
+      if (!e.feasible()) continue;
+      const double key[2] = {std::abs(e.primitive.command().yaw_rate), std::abs(e.primitive.command().v_z)};
+      if (key[0] < best_key[0] || (key[0] == best_key[0] && key[1] < best_key[1])) {
+        best_key[0] = key[0], best_key[1] = key[1];
+        out.chosen = i;
+      }
+    }
+    out.outcome = PlanOutcome::kUninformative;
   } else {
-    // Fallbacks are checked (and turns scored) only when needed.
+    // Fallbacks are checked (and, at rest, turns scored) only when needed.
+    // Turning: keep the current direction (candidate turn0) while feasible.
     int best_turn = -1;
     double best_turn_score = -std::numeric_limits<double>::infinity();
+    const bool turning = state.yaw_rate != 0.0;
     for (int i = turn0; i < turn0 + 2; ++i) {
       CandidateEvaluation& e = out.candidates[i];
       e.collision = checker_.check(map, e.primitive, step);
       if (!e.feasible()) continue;
+      if (turning) {
+        best_turn = i;
+        break;
+      }
       e.score = score_of(objective, map, e.primitive);
       if (e.score > best_turn_score) {
         best_turn_score = e.score;

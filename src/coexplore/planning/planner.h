@@ -13,6 +13,13 @@
 
 namespace coexplore {
 
+/// What the planner does when feasible forward primitives exist but none is
+/// informative (every score <= min_informative_score).
+enum class UninformativePolicy {
+  kStraight,  ///< fly the feasible forward primitive closest to straight and level
+  kTurn,      ///< turn in place, as when nothing forward is feasible
+};
+
 /// Everything the planner is configured with.
 struct PlannerConfig {
   PrimitiveLibraryConfig primitives = PrimitiveLibraryConfig::PaperSim();
@@ -21,6 +28,9 @@ struct PlannerConfig {
   double mapping_rate_hz = 10.0;   ///< Hz; depth frames integrated per second (used by the simulator)
   /// A forward primitive is informative only when its score exceeds this.
   double min_informative_score = 0.0;
+  /// method.md keeps the turn/hover fallbacks for "nothing forward is
+  /// feasible"; with nothing informative in reach the robot keeps flying.
+  UninformativePolicy when_uninformative = UninformativePolicy::kStraight;
 
   double planning_period() const { return 1.0 / planning_rate_hz; }
   double mapping_period() const { return 1.0 / mapping_rate_hz; }
@@ -36,12 +46,13 @@ struct PlannerConfig {
 /// How the chosen primitive was arrived at.
 enum class PlanOutcome {
   kBest,           ///< the best-scoring feasible forward primitive, score > threshold
-  kFallbackTurn,   ///< no informative feasible forward primitive: turn in place
+  kUninformative,  ///< no forward primitive informative: the straightest feasible one
+  kFallbackTurn,   ///< no feasible (or, under kTurn, informative) forward primitive: turn in place
   kFallbackHover,  ///< nor a feasible turn: hover (brake and hold)
   kNoSafeMotion,   ///< not even hovering passes the check; hover is returned anyway
 };
 
-/// "best", "fallback_turn", "fallback_hover", "no_safe_motion".
+/// "best", "uninformative", "fallback_turn", "fallback_hover", "no_safe_motion".
 const char* to_string(PlanOutcome outcome);
 
 /// One candidate's check and score.
@@ -83,10 +94,13 @@ class Planner {
   /// One planning step. Every forward primitive is checked; the feasible ones
   /// are scored at their end viewpoint (camera_pose_from_yaw of the end
   /// position and yaw), serially, in order. The highest score wins; among
-  /// equal scores the lowest index (strict > in library order). Fallback when
-  /// no feasible forward primitive scores above min_informative_score: the
-  /// feasible turn-in-place with the higher score (ties: the one continuing
-  /// the current turn direction, left at rest), else hover if it is feasible,
+  /// equal scores the lowest index (strict > in library order). When feasible
+  /// forward primitives exist but none scores above min_informative_score,
+  /// kStraight takes the one with the smallest |yaw rate|, then |v_z|. When
+  /// none is feasible (or under kTurn): a turn in place, continuing the
+  /// current turn direction while that is feasible (choosing by score each
+  /// second makes the robot rock left-right in front of a wall for ever), at
+  /// rest the higher-scoring one (ties: left), else hover if it is feasible,
   /// else hover flagged kNoSafeMotion. Throws std::invalid_argument for a
   /// non-finite state, a start outside the map or in an occupied cell, or a map
   /// of another geometry; std::runtime_error if the objective returns a

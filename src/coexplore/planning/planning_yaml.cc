@@ -46,8 +46,8 @@ PlannerConfig planner_config_from_yaml(const YAML::Node& section) {
   if (!section || section.IsNull()) return PlannerConfig::PaperSim();
   require_map(section, where);
   check_keys(section, where,
-             {"preset", "planning_rate_hz", "mapping_rate_hz", "min_informative_score", "primitives",
-              "collision"});
+             {"preset", "planning_rate_hz", "mapping_rate_hz", "min_informative_score", "when_uninformative",
+              "primitives", "collision"});
   PlannerConfig c = PlannerConfig::PaperSim();
   if (section["preset"]) {
     std::string preset;
@@ -61,6 +61,15 @@ PlannerConfig planner_config_from_yaml(const YAML::Node& section) {
   read(section, "planning_rate_hz", where, c.planning_rate_hz);
   read(section, "mapping_rate_hz", where, c.mapping_rate_hz);
   read(section, "min_informative_score", where, c.min_informative_score);
+  if (section["when_uninformative"]) {
+    std::string policy;
+    read(section, "when_uninformative", where, policy);
+    if (policy == "straight") c.when_uninformative = UninformativePolicy::kStraight;
+    else if (policy == "turn") c.when_uninformative = UninformativePolicy::kTurn;
+    else
+      throw std::invalid_argument(fmt::format(
+          "planning.when_uninformative: unknown policy '{}' (expected straight or turn)", policy));
+  }
   if (const YAML::Node p = section["primitives"]) {
     const std::string w = where + ".primitives";
     require_map(p, w);
@@ -114,6 +123,8 @@ std::string planner_config_to_yaml(const PlannerConfig& c) {
   e << YAML::Key << "planning_rate_hz" << YAML::Value << c.planning_rate_hz;
   e << YAML::Key << "mapping_rate_hz" << YAML::Value << c.mapping_rate_hz;
   e << YAML::Key << "min_informative_score" << YAML::Value << c.min_informative_score;
+  e << YAML::Key << "when_uninformative" << YAML::Value
+    << (c.when_uninformative == UninformativePolicy::kStraight ? "straight" : "turn");
   e << YAML::Key << "primitives" << YAML::Value << YAML::BeginMap;
   const PrimitiveLibraryConfig& l = c.primitives;
   e << YAML::Key << "v_max" << YAML::Value << l.v_max;

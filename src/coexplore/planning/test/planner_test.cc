@@ -96,7 +96,26 @@ TEST_F(PlannerTest, BoxedInTurnsInPlace) {
   EXPECT_LT(rr.chosen_primitive().command().yaw_rate, 0.0);
 }
 
-TEST_F(PlannerTest, ZeroScoresEverywhereTurnInPlace) {
+TEST_F(PlannerTest, ZeroScoresEverywhereFlyStraightAndLevel) {
+  const Planner planner(geo, cfg);
+  RobotState s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
+  s.yaw_rate = -0.1;
+  const PlanResult r = planner.plan(g, s, FunctionObjective([](const Eigen::Isometry3d&) { return 0.0; }));
+  EXPECT_EQ(r.num_feasible_forward(), r.num_forward);
+  ASSERT_EQ(r.outcome, PlanOutcome::kUninformative);
+  EXPECT_EQ(r.chosen_primitive().kind(), PrimitiveKind::kForward);
+  EXPECT_EQ(r.chosen_primitive().command().yaw_rate, 0.0);
+  EXPECT_EQ(r.chosen_primitive().command().v_z, 0.0);
+  // One informative primitive, however little, wins over straight and level.
+  const PlanResult one = planner.plan(g, s, FunctionObjective([](const Eigen::Isometry3d& p) {
+    return p.translation().z() > 1.7 ? 1e-9 : 0.0;
+  }));
+  ASSERT_EQ(one.outcome, PlanOutcome::kBest);
+  EXPECT_GT(one.chosen_primitive().command().v_z, 0.0);
+}
+
+TEST_F(PlannerTest, ZeroScoresEverywhereTurnInPlaceUnderTurnPolicy) {
+  cfg.when_uninformative = UninformativePolicy::kTurn;
   const Planner planner(geo, cfg);
   RobotState s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
   s.yaw_rate = -0.1;
@@ -104,6 +123,23 @@ TEST_F(PlannerTest, ZeroScoresEverywhereTurnInPlace) {
   EXPECT_EQ(r.num_feasible_forward(), r.num_forward);
   ASSERT_EQ(r.outcome, PlanOutcome::kFallbackTurn);
   EXPECT_LT(r.chosen_primitive().command().yaw_rate, 0.0);  // keeps the current turn direction
+}
+
+// Once turning, the robot keeps turning the same way even when the other turn
+// scores higher: choosing by score each second rocks it left and right in
+// front of a wall for ever.
+TEST_F(PlannerTest, BoxedInKeepsTurningTheSameWay) {
+  fill_box(g, {0, 0, 0}, {9, 9, 3}, testing::kOccLogOdds);
+  fill_box(g, {3.9, 3.9, 0.9}, {5.1, 5.1, 2.1}, testing::kFreeLogOdds);
+  const Planner planner(geo, cfg);
+  const FunctionObjective look_right([](const Eigen::Isometry3d& p) { return 1.0 - p.linear()(1, 2); });
+  RobotState s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
+  s.yaw_rate = 0.25;
+  const PlanResult r = planner.plan(g, s, look_right);
+  ASSERT_EQ(r.outcome, PlanOutcome::kFallbackTurn);
+  EXPECT_GT(r.chosen_primitive().command().yaw_rate, 0.0);
+  s.yaw_rate = -0.25;
+  EXPECT_LT(planner.plan(g, s, look_right).chosen_primitive().command().yaw_rate, 0.0);
 }
 
 TEST_F(PlannerTest, NoSafeMotionReturnsHoverFlagged) {

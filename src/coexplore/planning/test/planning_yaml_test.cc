@@ -27,6 +27,7 @@ planning:
   planning_rate_hz: 2
   mapping_rate_hz: 20
   min_informative_score: 0.5
+  when_uninformative: turn
   primitives:
     v_max: 0.5
     yaw_rates: [-0.2, 0, 0.2]
@@ -43,6 +44,7 @@ planning:
   EXPECT_DOUBLE_EQ(c.planning_rate_hz, 2);
   EXPECT_DOUBLE_EQ(c.mapping_rate_hz, 20);
   EXPECT_DOUBLE_EQ(c.min_informative_score, 0.5);
+  EXPECT_EQ(c.when_uninformative, UninformativePolicy::kTurn);
   EXPECT_DOUBLE_EQ(c.primitives.v_max, 0.5);
   EXPECT_EQ(c.primitives.yaw_rates, (std::vector<double>{-0.2, 0, 0.2}));
   EXPECT_EQ(c.primitives.vertical_speeds, (std::vector<double>{0}));
@@ -66,6 +68,7 @@ TEST(PlanningYaml, RoundTrip) {
   c.primitives.yaw_rates = {-0.1, 0.0, 0.1 / 3};
   c.collision.unknown = UnknownPolicy::kFree;
   c.planning_rate_hz = 1.5;
+  c.when_uninformative = UninformativePolicy::kTurn;
   const PlannerConfig d = planner_config_from_yaml(YAML::Load(planner_config_to_yaml(c)));
   EXPECT_EQ(d.primitives.yaw_rates, c.primitives.yaw_rates);
   EXPECT_EQ(d.primitives.vertical_speeds, c.primitives.vertical_speeds);
@@ -74,10 +77,12 @@ TEST(PlanningYaml, RoundTrip) {
   EXPECT_EQ(d.collision.robot_radius, c.collision.robot_radius);
   EXPECT_EQ(d.collision.unknown, c.collision.unknown);
   EXPECT_EQ(d.planning_rate_hz, c.planning_rate_hz);
+  EXPECT_EQ(d.when_uninformative, c.when_uninformative);
 }
 
 TEST(PlanningYaml, StrictKeysAndValues) {
   expect_error_mentioning("planning: {planing_rate_hz: 1}", "planning.planing_rate_hz");
+  expect_error_mentioning("planning: {when_uninformative: wander}", "wander");
   expect_error_mentioning("planning: {primitives: {vmax: 1}}", "planning.primitives.vmax");
   expect_error_mentioning("planning: {collision: {radius: 1}}", "planning.collision.radius");
   expect_error_mentioning("planning: {primitives: {v_max: fast}}", "planning.primitives.v_max");
