@@ -25,35 +25,43 @@ constexpr double kFarMu = 1e300;
 // Off-diagonal sums over pairs j < l with mu_l - mu_j <= cut, in passes of one
 // offset d = l - j each: A = sum p_j p_l K, B = sum (p_j v_l + v_j p_l) K. A
 // pass has a fixed trip count (no data-dependent branch per pair, which
-// mispredicted about once per cell), and the passes stop once no pair at the
-// next offset is within the band (mu sorted). K is exp_neg_band's table kernel
-// relative to K(0); the argument is clamped so that pairs beyond the band
-// index the table safely before being masked to 0.
+// mispredicted about once per cell). A pass scans only j in [lo, hi): a pair
+// within the band at offset d + 1 is within it at offset d too (mu sorted), so
+// after each pass lo and hi move inward past the j whose pair at the next
+// offset is outside the band (a scan from either end; about 38% of the slots
+// of full passes were outside the band), and the passes stop when none is
+// left. K is exp_neg_band's table kernel relative to K(0); the argument is
+// clamped so that pairs beyond the band index the table safely before being
+// masked to 0 (the second lane of an odd range is such a pair, or padding).
 void band_pair_sums(const double* p, const double* v, const double* mu, size_t n, double inv4s2, double cut,
                     double& sum_a, double& sum_b) {
-  const double c256 = inv4s2 * ExpTableFine::kPerUnit;
+  const double cscale = inv4s2 * ExpTableFine::kPerUnit;
   const double x_max = ExpTableFine::kMax * ExpTableFine::kPerUnit;
   const double* table = detail::kExpTableFine.t;
   double a_total = 0.0, b_total = 0.0;
-  for (size_t d = 1; d < n; ++d) {
-    const size_t m = n - d;  // pairs (j, j + d), j < m
-    double next_min;
 #if defined(__SSE2__)
-    // Two j per step (SSE2 is part of x86-64, so no extra flags).
-    __m128d a = _mm_setzero_pd(), b = _mm_setzero_pd(), nm = _mm_set1_pd(kFarMu);
-    const __m128d vc = _mm_set1_pd(c256), vcut = _mm_set1_pd(cut), vmax = _mm_set1_pd(x_max),
-                  vround = _mm_set1_pd(detail::kRoundMagic), one = _mm_set1_pd(1.0),
-                  k1 = _mm_set1_pd(detail::kBandC1), k2 = _mm_set1_pd(detail::kBandC2),
-                  k3 = _mm_set1_pd(detail::kBandC3);
-    const __m128i low = _mm_set1_epi64x(0xFFFF);
-    for (size_t j = 0; j < m; j += 2) {
+  // Two j per step (SSE2 is part of x86-64, so no extra flags).
+  const __m128d vc = _mm_set1_pd(cscale), vcut = _mm_set1_pd(cut), vmax = _mm_set1_pd(x_max),
+                vround = _mm_set1_pd(detail::kRoundMagic), one = _mm_set1_pd(1.0),
+                k1 = _mm_set1_pd(detail::kBandC1), k2 = _mm_set1_pd(detail::kBandC2),
+                k3 = _mm_set1_pd(detail::kBandC3), k4 = _mm_set1_pd(detail::kBandC4),
+                k5 = _mm_set1_pd(detail::kBandC5);
+  const __m128i low = _mm_set1_epi64x(0xFFFF);
+#endif
+  size_t lo = 0, hi = n - 1;  // pass d = 1: pairs (j, j + 1), j < n - 1
+  for (size_t d = 1; lo < hi; ++d) {
+#if defined(__SSE2__)
+    __m128d a = _mm_setzero_pd(), b = _mm_setzero_pd();
+    for (size_t j = lo; j < hi; j += 2) {
       const __m128d mj = _mm_loadu_pd(mu + j);
       const __m128d dx = _mm_sub_pd(_mm_loadu_pd(mu + j + d), mj);
       const __m128d x = _mm_min_pd(_mm_mul_pd(_mm_mul_pd(dx, dx), vc), vmax);
       const __m128d y = _mm_add_pd(x, vround);
       const __m128i k = _mm_and_si128(_mm_castpd_si128(y), low);
       const __m128d r = _mm_sub_pd(x, _mm_sub_pd(y, vround));
-      __m128d poly = _mm_sub_pd(k2, _mm_mul_pd(r, k3));
+      __m128d poly = _mm_sub_pd(k4, _mm_mul_pd(r, k5));
+      poly = _mm_sub_pd(k3, _mm_mul_pd(r, poly));
+      poly = _mm_sub_pd(k2, _mm_mul_pd(r, poly));
       poly = _mm_sub_pd(k1, _mm_mul_pd(r, poly));
       poly = _mm_sub_pd(one, _mm_mul_pd(r, poly));
       const int64_t k_lo = _mm_cvtsi128_si64(k), k_hi = _mm_cvtsi128_si64(_mm_unpackhi_epi64(k, k));
@@ -64,29 +72,26 @@ void band_pair_sums(const double* p, const double* v, const double* mu, size_t n
       const __m128d pk = _mm_mul_pd(pl, kern);
       a = _mm_add_pd(a, _mm_mul_pd(pj, pk));
       b = _mm_add_pd(b, _mm_add_pd(_mm_mul_pd(pj, _mm_mul_pd(vl, kern)), _mm_mul_pd(vj, pk)));
-      nm = _mm_min_pd(nm, _mm_sub_pd(_mm_loadu_pd(mu + j + d + 1), mj));
     }
-    alignas(16) double la[2], lb[2], ln[2];
+    alignas(16) double la[2], lb[2];
     _mm_store_pd(la, a);
     _mm_store_pd(lb, b);
-    _mm_store_pd(ln, nm);
     a_total += la[0] + la[1];
     b_total += lb[0] + lb[1];
-    next_min = std::min(ln[0], ln[1]);
 #else
     double a = 0.0, b = 0.0;
-    next_min = kFarMu;
-    for (size_t j = 0; j < m; ++j) {
+    for (size_t j = lo; j < hi; ++j) {
       const double dx = mu[j + d] - mu[j];
       const double kern = dx <= cut ? detail::exp_neg_band(std::min(dx * dx * inv4s2, ExpTableFine::kMax)) : 0.0;
       a += p[j] * p[j + d] * kern;
       b += (p[j] * v[j + d] + v[j] * p[j + d]) * kern;
-      next_min = std::min(next_min, mu[j + d + 1] - mu[j]);
     }
     a_total += a;
     b_total += b;
 #endif
-    if (next_min > cut) break;
+    // The next pass's range (mu past the last event is far: the padding).
+    while (lo < hi && mu[lo + d + 1] - mu[lo] > cut) ++lo;
+    while (hi > lo && mu[hi + d] - mu[hi - 1] > cut) --hi;
   }
   sum_a = a_total;
   sum_b = b_total;

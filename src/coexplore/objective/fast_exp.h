@@ -62,13 +62,16 @@ inline double exp_neg_small(double x) {
   return kExpTable.t[k] * p;
 }
 
-// e^-x for 0 <= x <= 16 from a table of e^(-k/256), k = 256 x rounded to
-// nearest, and a degree-3 Taylor factor e^-r, |r| <= 1/512: truncation
-// r^4/24 < 7e-13 relative (tested). Rounding by adding 1.5 * 2^52 leaves k in
-// the low mantissa bits, cheaper than two int/double conversions, and works
-// the same on two SSE2 lanes. The CSQMI band loop's kernel.
+// e^-x for 0 <= x <= 16 from a table of e^(-k/64), k = 64 x rounded to
+// nearest, and a degree-5 Taylor factor e^-r, |r| <= 1/128: truncation
+// r^6/720 < 4e-16 relative (tested). 1025 entries (8 KB) stay in L1 beside
+// the beam arrays and the log-odds memo; the former 256-per-unit table (32 KB,
+// degree 3) filled L1 by itself, and its misses cost more than two extra
+// multiply-adds. Rounding by adding 1.5 * 2^52 leaves k in the low mantissa
+// bits, cheaper than two int/double conversions, and works the same on two
+// SSE2 lanes. The CSQMI band loop's kernel.
 struct ExpTableFine {
-  static constexpr int kPerUnit = 256;
+  static constexpr int kPerUnit = 64;
   static constexpr double kMax = 16.0;
   double t[int(kMax) * kPerUnit + 1];
   ExpTableFine() {
@@ -79,16 +82,17 @@ inline const ExpTableFine kExpTableFine;
 
 /// 1.5 * 2^52: y = x + kRoundMagic rounds x (0 <= x < 2^51) to an integer held in y's low bits.
 inline constexpr double kRoundMagic = 6755399441055744.0;
-/// e^-(r/256) = 1 - r (kBandC1 - r (kBandC2 - r kBandC3)) to third order in r.
-inline constexpr double kBandC1 = 1.0 / 256.0, kBandC2 = 0.5 / 65536.0, kBandC3 = 1.0 / (6.0 * 16777216.0);
+/// e^-(r/64) = 1 - r (kBandC1 - r (kBandC2 - r (kBandC3 - r (kBandC4 - r kBandC5)))) to fifth order in r.
+inline constexpr double kBandC1 = 1.0 / 64.0, kBandC2 = 1.0 / (2.0 * 4096.0), kBandC3 = 1.0 / (6.0 * 262144.0),
+                        kBandC4 = 1.0 / (24.0 * 16777216.0), kBandC5 = 1.0 / (120.0 * 1073741824.0);
 
-/// e^-x for 0 <= x <= ExpTableFine::kMax, relative error below 1e-12.
+/// e^-x for 0 <= x <= ExpTableFine::kMax, relative error below 1e-15.
 inline double exp_neg_band(double x) {
-  const double x256 = x * ExpTableFine::kPerUnit;
-  const double y = x256 + kRoundMagic;
+  const double xs = x * ExpTableFine::kPerUnit;
+  const double y = xs + kRoundMagic;
   const uint64_t k = std::bit_cast<uint64_t>(y) & 0xFFFF;
-  const double r = x256 - (y - kRoundMagic);
-  const double p = 1.0 - r * (kBandC1 - r * (kBandC2 - r * kBandC3));
+  const double r = xs - (y - kRoundMagic);
+  const double p = 1.0 - r * (kBandC1 - r * (kBandC2 - r * (kBandC3 - r * (kBandC4 - r * kBandC5))));
   return kExpTableFine.t[k] * p;
 }
 

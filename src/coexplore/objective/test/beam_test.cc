@@ -253,5 +253,46 @@ TEST(BeamCsqmi, PlainFormulaKeepsClampedFreeCellsInformation) {
   EXPECT_NEAR(c, 5.41, 1e-2);
 }
 
+TEST(FastExp, BandKernelIsExactToRounding) {
+  // The 64-per-unit table with a degree-5 factor: truncation below 4e-16, so
+  // the error is rounding (a few ulp) over the whole table range.
+  double worst = 0;
+  for (double x = 0; x <= detail::ExpTableFine::kMax; x += 0.000317) {
+    worst = std::max(worst, std::fabs(detail::exp_neg_band(x) / std::exp(-x) - 1));
+  }
+  RecordProperty("band_kernel_max_rel_error", std::to_string(worst));
+  EXPECT_LT(worst, 2e-15);
+}
+
+TEST(BeamCsqmi, BandPassesMatchThePlainFormulaOnClusteredBeams) {
+  // The pair passes shrink their j range from both ends; beams of dense runs
+  // (spacing 0.05 to 0.5 sigma) between sparse stretches and gaps wider than the
+  // band exercise ranges that end inside, before and after a run.
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  CsqmiScratch s;
+  double worst = 0;
+  for (int r = 0; r < 200; ++r) {
+    std::vector<double> o, mu;
+    double m = 0.0;
+    const size_t c = 1 + size_t(80 * u(rng));
+    for (size_t i = 0; i < c; ++i) {
+      const double kind = u(rng);
+      const bool dense = (i / 7) % 3 == size_t(r) % 3;
+      m += 0.1 * (dense ? 0.05 + 0.45 * u(rng) : kind < 0.2 ? 7.0 : 0.5 + 3.0 * u(rng));
+      o.push_back(kind < 0.4 ? 0.5 : 0.02 + 0.9 * u(rng));
+      mu.push_back(m);
+    }
+    const double max_range = m + 0.1 * 3.0 * u(rng);
+    for (double band : {3.0, 6.0}) {
+      const double plain = plain_banded_csqmi(o, mu, max_range, 0.1, band);
+      const double fast = beam_csqmi(o, mu, max_range, 0.1, band, s);
+      worst = std::max(worst, std::fabs(fast - plain) / std::fabs(plain));
+      EXPECT_NEAR(fast, plain, 1e-11 * std::fabs(plain) + 1e-14) << r << " " << band;
+    }
+  }
+  RecordProperty("clustered_max_rel_error", std::to_string(worst));
+}
+
 }  // namespace
 }  // namespace coexplore
