@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 
@@ -65,6 +66,20 @@ double score_of(const Objective& objective, const OccupancyGrid& map, const Moti
                                          objective.name(), s, p.describe()));
   return s;
 }
+// The mean centre of the map's ROI cells, if it has any.
+std::optional<Eigen::Vector3d> roi_centroid(const OccupancyGrid& map) {
+  const GridGeometry& g = map.geometry();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int64_t n = 0;
+  for (int64_t i = 0; i < g.num_cells(); ++i) {
+    if (!map.roi(i)) continue;
+    sum += g.center(i);
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  return sum / static_cast<double>(n);
+}
+
 }  // namespace
 
 PlanResult Planner::plan(const OccupancyGrid& map, const RobotState& state,
@@ -102,12 +117,16 @@ PlanResult Planner::plan(const OccupancyGrid& map, const RobotState& state,
   if (best >= 0 && best_score > config_.min_informative_score) {
     out.chosen = best;
     out.outcome = PlanOutcome::kBest;
-  } else if (best >= 0 && config_.when_uninformative == UninformativePolicy::kStraight) {
+  } else if (best >= 0 && config_.when_uninformative != UninformativePolicy::kTurn) {
+    const std::optional<Eigen::Vector3d> roi =
+        config_.when_uninformative == UninformativePolicy::kTowardRoi ? roi_centroid(map) : std::nullopt;
     double best_key[2] = {std::numeric_limits<double>::infinity(), 0.0};
     for (int i = 0; i < out.num_forward; ++i) {
       const CandidateEvaluation& e = out.candidates[i];
       if (!e.feasible()) continue;
-      const double key[2] = {std::abs(e.primitive.command().yaw_rate), std::abs(e.primitive.command().v_z)};
+      const PrimitiveCommand& c = e.primitive.command();
+      const double key[2] = {roi ? (e.primitive.end_state().position - *roi).norm() : std::abs(c.yaw_rate),
+                             roi ? 0.0 : std::abs(c.v_z)};
       if (key[0] < best_key[0] || (key[0] == best_key[0] && key[1] < best_key[1])) {
         best_key[0] = key[0], best_key[1] = key[1];
         out.chosen = i;

@@ -18,6 +18,7 @@ namespace coexplore {
 enum class UninformativePolicy {
   kStraight,  ///< fly the feasible forward primitive closest to straight and level
   kTurn,      ///< turn in place, as when nothing forward is feasible
+  kTowardRoi, ///< fly the feasible forward primitive ending closest to the ROI's centroid
 };
 
 /// Everything the planner is configured with.
@@ -29,8 +30,9 @@ struct PlannerConfig {
   /// A forward primitive is informative only when its score exceeds this.
   double min_informative_score = 0.0;
   /// method.md keeps the turn/hover fallbacks for "nothing forward is
-  /// feasible"; with nothing informative in reach the robot keeps flying.
-  UninformativePolicy when_uninformative = UninformativePolicy::kStraight;
+  /// feasible"; with nothing informative in reach the robot keeps flying,
+  /// back toward the region the human asked about.
+  UninformativePolicy when_uninformative = UninformativePolicy::kTowardRoi;
 
   double planning_period() const { return 1.0 / planning_rate_hz; }
   double mapping_period() const { return 1.0 / mapping_rate_hz; }
@@ -46,7 +48,7 @@ struct PlannerConfig {
 /// How the chosen primitive was arrived at.
 enum class PlanOutcome {
   kBest,           ///< the best-scoring feasible forward primitive, score > threshold
-  kUninformative,  ///< no forward primitive informative: the straightest feasible one
+  kUninformative,  ///< no forward primitive informative: chosen by when_uninformative
   kFallbackTurn,   ///< no feasible (or, under kTurn, informative) forward primitive: turn in place
   kFallbackHover,  ///< nor a feasible turn: hover (brake and hold)
   kNoSafeMotion,   ///< not even hovering passes the check; hover is returned anyway
@@ -96,7 +98,9 @@ class Planner {
   /// position and yaw), serially, in order. The highest score wins; among
   /// equal scores the lowest index (strict > in library order). When feasible
   /// forward primitives exist but none scores above min_informative_score,
-  /// kStraight takes the one with the smallest |yaw rate|, then |v_z|. When
+  /// kStraight takes the one with the smallest |yaw rate|, then |v_z|,
+  /// kTowardRoi the one ending closest to the ROI's centroid (kStraight for a
+  /// map without ROI cells). When
   /// none is feasible (or under kTurn): a turn in place, continuing the
   /// current turn direction while that is feasible (choosing by score each
   /// second makes the robot rock left-right in front of a wall for ever), at

@@ -66,9 +66,10 @@ PlannerConfig planner_config_from_yaml(const YAML::Node& section) {
     read(section, "when_uninformative", where, policy);
     if (policy == "straight") c.when_uninformative = UninformativePolicy::kStraight;
     else if (policy == "turn") c.when_uninformative = UninformativePolicy::kTurn;
+    else if (policy == "toward_roi") c.when_uninformative = UninformativePolicy::kTowardRoi;
     else
       throw std::invalid_argument(fmt::format(
-          "planning.when_uninformative: unknown policy '{}' (expected straight or turn)", policy));
+          "planning.when_uninformative: unknown policy '{}' (expected straight, turn or toward_roi)", policy));
   }
   if (const YAML::Node p = section["primitives"]) {
     const std::string w = where + ".primitives";
@@ -124,7 +125,9 @@ std::string planner_config_to_yaml(const PlannerConfig& c) {
   e << YAML::Key << "mapping_rate_hz" << YAML::Value << c.mapping_rate_hz;
   e << YAML::Key << "min_informative_score" << YAML::Value << c.min_informative_score;
   e << YAML::Key << "when_uninformative" << YAML::Value
-    << (c.when_uninformative == UninformativePolicy::kStraight ? "straight" : "turn");
+    << (c.when_uninformative == UninformativePolicy::kStraight ? "straight"
+        : c.when_uninformative == UninformativePolicy::kTurn   ? "turn"
+                                                                : "toward_roi");
   e << YAML::Key << "primitives" << YAML::Value << YAML::BeginMap;
   const PrimitiveLibraryConfig& l = c.primitives;
   e << YAML::Key << "v_max" << YAML::Value << l.v_max;

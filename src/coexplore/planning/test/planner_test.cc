@@ -97,6 +97,7 @@ TEST_F(PlannerTest, BoxedInTurnsInPlace) {
 }
 
 TEST_F(PlannerTest, ZeroScoresEverywhereFlyStraightAndLevel) {
+  cfg.when_uninformative = UninformativePolicy::kStraight;
   const Planner planner(geo, cfg);
   RobotState s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
   s.yaw_rate = -0.1;
@@ -112,6 +113,36 @@ TEST_F(PlannerTest, ZeroScoresEverywhereFlyStraightAndLevel) {
   }));
   ASSERT_EQ(one.outcome, PlanOutcome::kBest);
   EXPECT_GT(one.chosen_primitive().command().v_z, 0.0);
+}
+
+// With nothing informative the robot heads for the ROI: a region to the left
+// (+y) pulls the choice left, one to the right pulls it right.
+TEST_F(PlannerTest, ZeroScoresEverywhereHeadForTheRoi) {
+  const Planner planner(geo, cfg);
+  ASSERT_EQ(cfg.when_uninformative, UninformativePolicy::kTowardRoi);  // the default
+  const RobotState s = RobotState::At({3.0, 4.5, 1.5}, 0.0);
+  const FunctionObjective zero([](const Eigen::Isometry3d&) { return 0.0; });
+  auto mark_roi = [&](double y0, double y1) {
+    for (int64_t i = 0; i < g.num_cells(); ++i) {
+      const double y = geo.center(i).y();
+      g.set_roi(i, y >= y0 && y < y1 && geo.center(i).x() > 6.0);
+    }
+  };
+  mark_roi(7.5, 9.0);
+  const PlanResult left = planner.plan(g, s, zero);
+  ASSERT_EQ(left.outcome, PlanOutcome::kUninformative);
+  EXPECT_GT(left.chosen_primitive().command().yaw_rate, 0.0);
+  mark_roi(0.0, 1.5);
+  const PlanResult right = planner.plan(g, s, zero);
+  ASSERT_EQ(right.outcome, PlanOutcome::kUninformative);
+  EXPECT_LT(right.chosen_primitive().command().yaw_rate, 0.0);
+  // The chosen end is the closest feasible one to the ROI's centroid.
+  const Eigen::Vector3d c(7.5, 0.75, 1.5);
+  for (int i = 0; i < right.num_forward; ++i) {
+    if (!right.candidates[i].feasible()) continue;
+    EXPECT_LE((right.chosen_primitive().end_state().position - c).norm(),
+              (right.candidates[i].primitive.end_state().position - c).norm() + 1e-9);
+  }
 }
 
 TEST_F(PlannerTest, ZeroScoresEverywhereTurnInPlaceUnderTurnPolicy) {
