@@ -236,6 +236,41 @@ TEST(ScanIntegrator, MatchesNaiveReferenceOnRandomScenes) {
   EXPECT_NEAR(grid.map_entropy_bits(), grid.recompute_entropy_bits().first, 1e-6 * g.num_cells());
 }
 
+// Eq. 1 extensions that leave the grid are cut just before the border and
+// walked by the fast path: the same cells as the clipped reference walk. A
+// camera close to the border, looking at it and along it, sends almost every
+// extension out of the grid, through faces, edges and corners.
+TEST(ScanIntegrator, ExtensionsLeavingTheGridMatchTheReference) {
+  const GridGeometry g({-3, -3, -1}, {3, 3, 2}, 0.3);
+  const DepthCamera cam = DepthCamera::D455(3.0, 8);
+  OccupancyGrid grid(g), ref(g);
+  ScanIntegrator integ(g);
+  ScanOptions opt;
+  opt.max_range = 3.0;
+  opt.distance_max = 5.0;
+  int64_t out_of_grid = 0, hits = 0;
+  for (uint64_t s = 0; s < 8; ++s) {
+    const Eigen::Vector3d pos(1.9 - 0.5 * (s % 3), -2.2 + 0.6 * (s % 4), 0.35 + 0.2 * (s % 2));
+    const double yaw = -1.2 + 0.45 * s;
+    const testing::Scene scene = testing::random_scene(300 + s, {0, 0, 0.5}, 8);
+    const auto pts = testing::render_points(cam, camera_pose_from_yaw(pos, yaw), scene, 400 + s);
+    for (const auto& p : pts) {
+      const Eigen::Vector3d q = p.cast<double>();
+      const double r = (q - pos).norm();
+      if (r > opt.max_range || !g.contains(q)) continue;
+      ++hits;
+      out_of_grid += !g.contains(Eigen::Vector3d(q + (q - pos) * (opt.distance_max / r)));
+    }
+    integ.integrate(grid, pos, pts, opt);
+    testing::reference_integrate(ref, pos, pts, opt);
+  }
+  EXPECT_GT(out_of_grid, 0.9 * hits);
+  for (int64_t i = 0; i < g.num_cells(); ++i) {
+    ASSERT_EQ(grid.log_odds(i), ref.log_odds(i)) << i;
+    ASSERT_EQ(grid.distance(i), ref.distance(i)) << i;
+  }
+}
+
 TEST(ScanIntegrator, BadArgumentsThrow) {
   const GridGeometry g({0, 0, 0}, {1, 1, 1}, 0.5);
   OccupancyGrid grid(g);
