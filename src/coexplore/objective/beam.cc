@@ -119,7 +119,7 @@ void wide_pair_sums(const double* p, const double* v, const double* mu, size_t n
 
 }  // namespace
 
-double csqmi_finish(CsqmiBeam& beam, double max_range, double sigma, double band_sigmas) {
+double csqmi_finish(CsqmiBeam beam, double max_range, double sigma, double band_sigmas) {
   if (beam.n == 0) return 0.0;
   double* p = beam.p;
   double* v = beam.v;

@@ -68,8 +68,10 @@ inline CsqmiBeam csqmi_begin(CsqmiScratch& scratch, size_t max_cells) {
 }
 
 /// CSQMI of the beam in bits (method.md section 4, see beam_csqmi); adds the
-/// no-hit event e_0 at max_range. An empty beam is 0.
-double csqmi_finish(CsqmiBeam& beam, double max_range, double sigma, double band_sigmas);
+/// no-hit event e_0 at max_range (to the scratch arrays). An empty beam is 0.
+/// The beam is taken by value so that the caller's beam never has its address
+/// taken and its running products stay in registers while cells are added.
+double csqmi_finish(CsqmiBeam beam, double max_range, double sigma, double band_sigmas);
 
 /// CSQMI of one beam in bits, exactly the three-term formula of method.md
 /// section 4 (events e_1..e_C and e_0 at mu_0 = max_range, kernel K of variance
