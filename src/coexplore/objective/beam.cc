@@ -59,19 +59,22 @@ void band_pair_sums(const double* p, const double* v, const double* mu, size_t n
       const __m128d y = _mm_add_pd(x, vround);
       const __m128i k = _mm_and_si128(_mm_castpd_si128(y), low);
       const __m128d r = _mm_sub_pd(x, _mm_sub_pd(y, vround));
-      __m128d poly = _mm_sub_pd(k4, _mm_mul_pd(r, k5));
-      poly = _mm_sub_pd(k3, _mm_mul_pd(r, poly));
-      poly = _mm_sub_pd(k2, _mm_mul_pd(r, poly));
-      poly = _mm_sub_pd(k1, _mm_mul_pd(r, poly));
-      poly = _mm_sub_pd(one, _mm_mul_pd(r, poly));
+      // Estrin's scheme (exp_neg_band's polynomial, regrouped): the kernel's
+      // critical path is this polynomial, and Horner's five dependent
+      // multiply-subtracts were twice as long as the table load beside it.
+      const __m128d r2 = _mm_mul_pd(r, r);
+      const __m128d q0 = _mm_sub_pd(one, _mm_mul_pd(r, k1)), q1 = _mm_sub_pd(k2, _mm_mul_pd(r, k3)),
+                    q2 = _mm_sub_pd(k4, _mm_mul_pd(r, k5));
+      const __m128d poly = _mm_add_pd(q0, _mm_mul_pd(r2, _mm_add_pd(q1, _mm_mul_pd(r2, q2))));
       const int64_t k_lo = _mm_cvtsi128_si64(k), k_hi = _mm_cvtsi128_si64(_mm_unpackhi_epi64(k, k));
       const __m128d t = _mm_loadh_pd(_mm_load_sd(table + k_lo), table + k_hi);
       const __m128d kern = _mm_and_pd(_mm_mul_pd(t, poly), _mm_cmple_pd(dx, vcut));
+      // The weights do not wait for the kernel: it is the last factor.
       const __m128d pj = _mm_loadu_pd(p + j), pl = _mm_loadu_pd(p + j + d);
       const __m128d vj = _mm_loadu_pd(v + j), vl = _mm_loadu_pd(v + j + d);
-      const __m128d pk = _mm_mul_pd(pl, kern);
-      a = _mm_add_pd(a, _mm_mul_pd(pj, pk));
-      b = _mm_add_pd(b, _mm_add_pd(_mm_mul_pd(pj, _mm_mul_pd(vl, kern)), _mm_mul_pd(vj, pk)));
+      const __m128d pp = _mm_mul_pd(pj, pl), pv = _mm_add_pd(_mm_mul_pd(pj, vl), _mm_mul_pd(vj, pl));
+      a = _mm_add_pd(a, _mm_mul_pd(pp, kern));
+      b = _mm_add_pd(b, _mm_mul_pd(pv, kern));
     }
     alignas(16) double la[2], lb[2];
     _mm_store_pd(la, a);

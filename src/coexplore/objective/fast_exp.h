@@ -82,7 +82,7 @@ inline const ExpTableFine kExpTableFine;
 
 /// 1.5 * 2^52: y = x + kRoundMagic rounds x (0 <= x < 2^51) to an integer held in y's low bits.
 inline constexpr double kRoundMagic = 6755399441055744.0;
-/// e^-(r/64) = 1 - r (kBandC1 - r (kBandC2 - r (kBandC3 - r (kBandC4 - r kBandC5)))) to fifth order in r.
+/// e^-(r/64) = 1 - kBandC1 r + kBandC2 r^2 - kBandC3 r^3 + kBandC4 r^4 - kBandC5 r^5 to fifth order in r.
 inline constexpr double kBandC1 = 1.0 / 64.0, kBandC2 = 1.0 / (2.0 * 4096.0), kBandC3 = 1.0 / (6.0 * 262144.0),
                         kBandC4 = 1.0 / (24.0 * 16777216.0), kBandC5 = 1.0 / (120.0 * 1073741824.0);
 
@@ -92,7 +92,9 @@ inline double exp_neg_band(double x) {
   const double y = xs + kRoundMagic;
   const uint64_t k = std::bit_cast<uint64_t>(y) & 0xFFFF;
   const double r = xs - (y - kRoundMagic);
-  const double p = 1.0 - r * (kBandC1 - r * (kBandC2 - r * (kBandC3 - r * (kBandC4 - r * kBandC5))));
+  // Estrin's grouping, as the two-lane loop evaluates it (same bits).
+  const double r2 = r * r;
+  const double p = (1.0 - r * kBandC1) + r2 * ((kBandC2 - r * kBandC3) + r2 * (kBandC4 - r * kBandC5));
   return kExpTableFine.t[k] * p;
 }
 
