@@ -29,7 +29,14 @@ CollisionChecker::CollisionChecker(const GridGeometry& geometry, const Collision
     : geom_(geometry), config_(config) {
   config_.validate();
   const double res = geom_.resolution();
-  const double r = config_.robot_radius;
+  // Samples are at most s = res / 2 apart. Any point of the straight segment
+  // between two samples is within s / 2 of one of them, so if both samples
+  // clear every obstacle point by sqrt(r^2 + (s/2)^2), the whole segment
+  // clears it by r. 1 mm more covers the arc's sagitta (< 1 mm at the
+  // primitives' curvatures) and rounding. Without it a sphere could graze a
+  // wall whose face lies on a cell boundary (seen in single_wall).
+  checked_radius_ = std::sqrt(config_.robot_radius * config_.robot_radius + 0.0625 * res * res) + 1e-3;
+  const double r = checked_radius_;
   // A centre anywhere in cell 0 is at least (|d| - 1) * res from cell d along
   // each axis, so these offsets are all the cells the sphere can touch.
   const int k = static_cast<int>(std::ceil(r / res)) + 1;
@@ -69,7 +76,7 @@ double CollisionChecker::box_distance2(const Eigen::Vector3d& p, const CellIndex
 std::vector<CellIndex> CollisionChecker::footprint(const Eigen::Vector3d& p) const {
   CellIndex c = geom_.cell_of(p);
   if (geom_.is_planar()) c.z() = 0;
-  const double r2 = config_.robot_radius * config_.robot_radius;
+  const double r2 = checked_radius_ * checked_radius_;
   std::vector<CellIndex> out;
   for (const CellIndex& d : stencil_)
     if (box_distance2(p, c + d) <= r2) out.push_back(c + d);
@@ -94,7 +101,7 @@ void CollisionChecker::validate_start(const OccupancyGrid& map, const Eigen::Vec
 CollisionResult CollisionChecker::check_samples(const OccupancyGrid& map,
                                                 std::span<const Eigen::Vector3d> samples,
                                                 std::span<const CellIndex> exempt) const {
-  const double r2 = config_.robot_radius * config_.robot_radius;
+  const double r2 = checked_radius_ * checked_radius_;
   const bool unknown_blocks = config_.unknown == UnknownPolicy::kBlocked;
   const float* lo = map.log_odds_data();
   const uint8_t* fl = map.flags_data();

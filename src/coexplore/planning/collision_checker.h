@@ -58,12 +58,15 @@ class CollisionChecker {
 
   const CollisionConfig& config() const { return config_; }
   const GridGeometry& geometry() const { return geom_; }
-  /// Offsets (relative to the cell holding the centre) the sphere may touch.
+  /// The radius each sample is checked with: sqrt(r^2 + (res/4)^2) + 1 mm, so
+  /// that the sphere of radius r stays clear between samples (res/2 apart) too.
+  double checked_radius() const { return checked_radius_; }
+  /// Offsets (relative to the cell holding the centre) the checked sphere may touch.
   const std::vector<CellIndex>& stencil() const { return stencil_; }
 
   /// Sample spacing actually used for a requested step: min(step, res / 2).
   double effective_spacing(double step) const;
-  /// The cells (possibly outside the grid) whose box the sphere at p touches.
+  /// The cells (possibly outside the grid) whose box the checked sphere at p touches.
   std::vector<CellIndex> footprint(const Eigen::Vector3d& p) const;
   /// Throws std::invalid_argument when p is outside the map or in an occupied cell.
   void validate_start(const OccupancyGrid& map, const Eigen::Vector3d& p) const;
@@ -85,6 +88,7 @@ class CollisionChecker {
   std::vector<CellIndex> stencil_;
   std::vector<int64_t> stencil_linear_;  // linear-index deltas of stencil_
   int reach_ = 0;                        // max |offset| along any axis
+  double checked_radius_ = 0.0;
 };
 
 }  // namespace coexplore

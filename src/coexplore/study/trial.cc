@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <map>
 #include <stdexcept>
 
@@ -180,7 +181,11 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
     s.distance_m += (next.position - state.position).norm();
     state = next;
     // Every mapping step is 0.1 s (<= 7.5 cm at 0.75 m/s, under half a cell).
-    if (scene.sphere_contact(state.position, radius)) ++s.collisions;
+    if (scene.sphere_contact(state.position, radius)) {
+      if (s.collisions++ == 0)
+        spdlog::warn("trial {}/{}/seed {}: first collision at t = {:.1f} s, ({:.2f}, {:.2f}, {:.2f})", world.name,
+                     objective_name, seed, t + dt, state.position.x(), state.position.y(), state.position.z());
+    }
   }
   s.roi_entropy_final = map.roi_entropy_bits();
   s.map_entropy_final = map.map_entropy_bits();

@@ -30,6 +30,34 @@ CollisionReason brute_force(const OccupancyGrid& g, const Eigen::Vector3d& p, do
   return CollisionReason::kNone;
 }
 
+// Two samples s = res / 2 apart straddling an obstacle's vertical edge: both
+// are sqrt(h^2 + (s/2)^2) from the edge, the point midway between them only h.
+// A sphere moving between them comes within h, so with h just under r the
+// pair must fail even though each sample alone clears r; with h a little
+// over r (samples beyond the checked radius) it passes, and the midway point
+// clears r.
+TEST(CollisionChecker, CheckedRadiusCoversTheGapBetweenSamples) {
+  const GridGeometry geo({0, 0, 0}, {3, 3, 2.4}, 0.3);
+  OccupancyGrid g(geo);
+  for (int64_t i = 0; i < g.num_cells(); ++i) g.set_log_odds(i, -2.0f);
+  g.set_log_odds(geo.linear(CellIndex(5, 5, 4)), 2.0f);  // box [1.5, 1.8]^2 x [1.2, 1.5]
+  CollisionConfig cfg;
+  cfg.robot_radius = 0.3;
+  const CollisionChecker chk(geo, cfg);
+  const double s = 0.5 * geo.resolution(), r = cfg.robot_radius;
+  const Eigen::Vector3d edge(1.8, 1.8, 1.35), n(M_SQRT1_2, M_SQRT1_2, 0), t(M_SQRT1_2, -M_SQRT1_2, 0);
+  auto pair_feasible = [&](double h) {
+    const Eigen::Vector3d samples[2] = {edge + h * n + 0.5 * s * t, edge + h * n - 0.5 * s * t};
+    EXPECT_NEAR(std::sqrt(testing::cell_box_distance2(geo, geo.linear(CellIndex(5, 5, 4)), samples[0])),
+                std::hypot(h, 0.5 * s), 1e-12);
+    return chk.check_samples(g, samples, {}).feasible();
+  };
+  EXPECT_GT(std::hypot(r - 1e-4, 0.5 * s), r);  // each sample alone clears r...
+  EXPECT_FALSE(pair_feasible(r - 1e-4));        // ...but the sphere between them would not
+  EXPECT_TRUE(pair_feasible(r + 2e-3));
+  EXPECT_NEAR(chk.checked_radius(), std::hypot(r, 0.5 * s) + 1e-3, 1e-12);
+}
+
 TEST(CollisionChecker, MatchesBruteForceOnRandomMaps) {
   std::mt19937_64 rng(7);
   int blocked = 0, n = 0;
@@ -54,7 +82,7 @@ TEST(CollisionChecker, MatchesBruteForceOnRandomMaps) {
           Eigen::Vector3d p(u(rng) * 3, u(rng) * 3, planar ? 0.15 : u(rng) * 2.4);
           const Eigen::Vector3d one[1] = {p};
           const CollisionResult r = chk.check_samples(g, one, {});
-          const CollisionReason ref = brute_force(g, p, radius, unknown_blocks);
+          const CollisionReason ref = brute_force(g, p, chk.checked_radius(), unknown_blocks);
           EXPECT_EQ(r.feasible(), ref == CollisionReason::kNone)
               << "r=" << radius << " planar=" << planar << " p=" << p.transpose()
               << " got " << to_string(r.reason) << " ref " << to_string(ref);
