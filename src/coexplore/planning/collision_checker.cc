@@ -12,6 +12,9 @@ void CollisionConfig::validate() const {
   if (!(robot_radius > 0.0) || !std::isfinite(robot_radius))
     throw std::invalid_argument(
         fmt::format("collision.robot_radius must be positive, got {}", robot_radius));
+  if (!(safety_margin >= 0.0) || !std::isfinite(safety_margin))
+    throw std::invalid_argument(
+        fmt::format("collision.safety_margin must be non-negative, got {}", safety_margin));
 }
 
 const char* to_string(CollisionReason reason) {
@@ -34,8 +37,10 @@ CollisionChecker::CollisionChecker(const GridGeometry& geometry, const Collision
   // clear every obstacle point by sqrt(r^2 + (s/2)^2), the whole segment
   // clears it by r. 1 mm more covers the arc's sagitta (< 1 mm at the
   // primitives' curvatures) and rounding. Without it a sphere could graze a
-  // wall whose face lies on a cell boundary (seen in single_wall).
-  checked_radius_ = std::sqrt(config_.robot_radius * config_.robot_radius + 0.0625 * res * res) + 1e-3;
+  // wall whose face lies on a cell boundary (seen in single_wall). The
+  // margin is added on top, so it too holds between samples.
+  checked_radius_ = std::sqrt(config_.robot_radius * config_.robot_radius + 0.0625 * res * res) + 1e-3 +
+                    config_.safety_margin;
   const double r = checked_radius_;
   // A centre anywhere in cell 0 is at least (|d| - 1) * res from cell d along
   // each axis, so these offsets are all the cells the sphere can touch.

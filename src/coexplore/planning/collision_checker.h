@@ -23,12 +23,18 @@ enum class UnknownPolicy {
 /// Parameters of the collision check.
 struct CollisionConfig {
   double robot_radius = 0.3;                    ///< m, radius of the sphere around the robot
+  /// m, extra clearance kept from every blocking cell. A thin obstacle that
+  /// ends partway into a cell can leave that cell free in the map (rays
+  /// grazing past the end outnumber the hits); half a cell of margin keeps
+  /// the sphere off such an end. The default is half the paper's 0.3 m cell.
+  double safety_margin = 0.15;
   UnknownPolicy unknown = UnknownPolicy::kBlocked;
   /// Cells the robot's sphere touches at the start of a primitive count as
   /// free (the robot is there, so they cannot be solid; they are often unseen).
   bool start_footprint_free = true;
 
-  /// Throws std::invalid_argument for a non-positive or non-finite radius.
+  /// Throws std::invalid_argument for a non-positive or non-finite radius or a
+  /// negative or non-finite margin.
   void validate() const;
 };
 
@@ -58,8 +64,9 @@ class CollisionChecker {
 
   const CollisionConfig& config() const { return config_; }
   const GridGeometry& geometry() const { return geom_; }
-  /// The radius each sample is checked with: sqrt(r^2 + (res/4)^2) + 1 mm, so
-  /// that the sphere of radius r stays clear between samples (res/2 apart) too.
+  /// The radius each sample is checked with: sqrt(r^2 + (res/4)^2) + 1 mm +
+  /// margin, so that the sphere of radius r keeps the margin between samples
+  /// (res/2 apart) too.
   double checked_radius() const { return checked_radius_; }
   /// Offsets (relative to the cell holding the centre) the checked sphere may touch.
   const std::vector<CellIndex>& stencil() const { return stencil_; }

@@ -33,6 +33,7 @@ PlannerConfig PlannerConfig::PaperHw() {
   PlannerConfig c;
   c.primitives = PrimitiveLibraryConfig::PaperHw();
   c.collision.robot_radius = 0.25;
+  c.collision.safety_margin = 0.1;  // half the hardware map's 0.2 m cell
   return c;
 }
 

@@ -88,8 +88,9 @@ PlannerConfig planner_config_from_yaml(const YAML::Node& section) {
   if (const YAML::Node k = section["collision"]) {
     const std::string w = where + ".collision";
     require_map(k, w);
-    check_keys(k, w, {"robot_radius", "unknown", "start_footprint_free"});
+    check_keys(k, w, {"robot_radius", "safety_margin", "unknown", "start_footprint_free"});
     read(k, "robot_radius", w, c.collision.robot_radius);
+    read(k, "safety_margin", w, c.collision.safety_margin);
     read(k, "start_footprint_free", w, c.collision.start_footprint_free);
     if (k["unknown"]) {
       std::string u;
@@ -140,6 +141,7 @@ std::string planner_config_to_yaml(const PlannerConfig& c) {
   e << YAML::EndMap;
   e << YAML::Key << "collision" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "robot_radius" << YAML::Value << c.collision.robot_radius;
+  e << YAML::Key << "safety_margin" << YAML::Value << c.collision.safety_margin;
   e << YAML::Key << "unknown" << YAML::Value
     << (c.collision.unknown == UnknownPolicy::kBlocked ? "blocked" : "free");
   e << YAML::Key << "start_footprint_free" << YAML::Value << c.collision.start_footprint_free;

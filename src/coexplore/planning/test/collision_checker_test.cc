@@ -43,6 +43,7 @@ TEST(CollisionChecker, CheckedRadiusCoversTheGapBetweenSamples) {
   g.set_log_odds(geo.linear(CellIndex(5, 5, 4)), 2.0f);  // box [1.5, 1.8]^2 x [1.2, 1.5]
   CollisionConfig cfg;
   cfg.robot_radius = 0.3;
+  cfg.safety_margin = 0.0;
   const CollisionChecker chk(geo, cfg);
   const double s = 0.5 * geo.resolution(), r = cfg.robot_radius;
   const Eigen::Vector3d edge(1.8, 1.8, 1.35), n(M_SQRT1_2, M_SQRT1_2, 0), t(M_SQRT1_2, -M_SQRT1_2, 0);
@@ -118,10 +119,11 @@ TEST_F(WallFixture, StraightIntoWallIsInfeasibleAwayIsFeasible) {
   const MotionPrimitive into(s, {0.75, 0, 0}, 2.0, 0.0);  // ends at x = 5.25
   const CollisionResult r = chk.check(g, into, 0.15);
   EXPECT_EQ(r.reason, CollisionReason::kOccupied);
-  // The sample that fails is the first whose sphere reaches the wall face x = 4.8.
+  // The sample that fails is the first whose checked sphere reaches the wall face x = 4.8.
   const RobotState fail = into.state_at(r.time);
-  EXPECT_GE(fail.position.x(), 4.8 - 0.3 - 1e-9);
-  EXPECT_LT(fail.position.x(), 4.8 - 0.3 + 0.15 + 1e-9);
+  const double rc = chk.checked_radius();
+  EXPECT_GE(fail.position.x(), 4.8 - rc - 1e-9);
+  EXPECT_LT(fail.position.x(), 4.8 - rc + 0.15 + 1e-9);
   const MotionPrimitive away(RobotState::At({3.75, 4.5, 1.5}, M_PI), {0.75, 0, 0}, 2.0, 0.0);
   EXPECT_TRUE(chk.check(g, away, 0.15).feasible());
 }
@@ -184,6 +186,47 @@ TEST(CollisionChecker, StartValidation) {
   CollisionConfig bad;
   bad.robot_radius = 0.0;
   EXPECT_THROW(CollisionChecker(geo, bad), std::invalid_argument);
+  for (double m : {-0.01, std::nan("")}) {
+    CollisionConfig neg;
+    neg.safety_margin = m;
+    EXPECT_THROW(CollisionChecker(geo, neg), std::invalid_argument) << m;
+  }
+}
+
+// The full study's contact (two_walls): a 0.4 m wall whose end x = 0.8 lies
+// inside the cell [0.6, 0.9), which grazing rays left free; the map holds
+// the wall from x = 0.9 on. A robot at (0.72, 0.27 past the face) is 0.28 m
+// from the true corner. Without a margin the checker accepts it (the nearest
+// occupied cell is 0.31 m away); half a cell of margin rejects it, and any
+// accepted position keeps the robot radius from an end anywhere in the
+// free half of that cell.
+TEST(CollisionChecker, SafetyMarginKeepsTheSphereOffAWallEndInsideAFreeCell) {
+  const GridGeometry geo({-3, -3, 0}, {3, 3, 3}, 0.3);
+  OccupancyGrid g(geo);
+  fill_free(g);
+  fill_box(g, {0.9, -0.6, 0}, {3.0, -0.3, 3}, testing::kOccLogOdds);  // map: cells x >= 0.9, y in [-0.6, -0.3)
+  const Eigen::Vector3d p(0.72, -0.03, 1.35), corner(0.8, -0.3, 1.35);
+  EXPECT_LT((p - corner).head<2>().norm(), 0.3);
+  CollisionConfig none;
+  none.safety_margin = 0.0;
+  EXPECT_TRUE(CollisionChecker(geo, none).check_samples(g, std::span(&p, 1), {}).feasible());
+  const CollisionConfig def;  // the default margin, half a 0.3 m cell
+  const CollisionChecker chk(geo, def);
+  EXPECT_DOUBLE_EQ(def.safety_margin, 0.15);
+  EXPECT_NEAR(chk.checked_radius(), std::hypot(0.3, 0.075) + 1e-3 + 0.15, 1e-12);
+  EXPECT_EQ(chk.check_samples(g, std::span(&p, 1), {}).reason, CollisionReason::kOccupied);
+  // Every position the checker accepts on a fine lattice clears the true
+  // wall (ending anywhere in x >= 0.75) by the robot radius.
+  int accepted = 0;
+  for (double x = -1.0; x <= 1.0; x += 0.01)
+    for (double y = -0.2; y <= 1.0; y += 0.01) {
+      const Eigen::Vector3d q(x, y, 1.35);
+      if (!chk.check_samples(g, std::span(&q, 1), {}).feasible()) continue;
+      ++accepted;
+      const double dx = std::max(0.75 - x, 0.0), dy = std::max(y - (-0.3), 0.0);
+      EXPECT_GT(std::hypot(dx, dy), 0.3) << x << " " << y;
+    }
+  EXPECT_GT(accepted, 1000);
 }
 
 TEST(CollisionChecker, PlanarMapRejectsVerticalMotion) {
@@ -210,6 +253,7 @@ TEST(CollisionChecker, CoarseStepRequestStillSamplesEveryHalfCell) {
   testing::fill_box(g, {4.85, 0, 0}, {5.0, 9, 3}, testing::kOccLogOdds);  // one cell thick: x in [4.8, 5.1)
   CollisionConfig cfg;
   cfg.robot_radius = 0.1;
+  cfg.safety_margin = 0.0;
   const CollisionChecker chk(geo, cfg);
   // Samples 1 m apart (x = 2.6, 3.6, 4.6, 5.6) would straddle the wall.
   const MotionPrimitive p(RobotState::At({2.6, 4.5, 1.5}, 0.0), {0.75, 0, 0}, 4.0, 0.0);

@@ -38,6 +38,7 @@ planning:
     turn_yaw_rate: 0.4
   collision:
     robot_radius: 0.2
+    safety_margin: 0.05
     unknown: free
     start_footprint_free: false
 )");
@@ -53,6 +54,7 @@ planning:
   EXPECT_DOUBLE_EQ(c.primitives.sample_step, 0.05);
   EXPECT_DOUBLE_EQ(c.primitives.turn_yaw_rate, 0.4);
   EXPECT_DOUBLE_EQ(c.collision.robot_radius, 0.2);
+  EXPECT_DOUBLE_EQ(c.collision.safety_margin, 0.05);
   EXPECT_EQ(c.collision.unknown, UnknownPolicy::kFree);
   EXPECT_FALSE(c.collision.start_footprint_free);
 }
@@ -75,6 +77,7 @@ TEST(PlanningYaml, RoundTrip) {
   EXPECT_EQ(d.primitives.v_max, c.primitives.v_max);
   EXPECT_EQ(d.primitives.sample_step, c.primitives.sample_step);
   EXPECT_EQ(d.collision.robot_radius, c.collision.robot_radius);
+  EXPECT_EQ(d.collision.safety_margin, c.collision.safety_margin);
   EXPECT_EQ(d.collision.unknown, c.collision.unknown);
   EXPECT_EQ(d.planning_rate_hz, c.planning_rate_hz);
   EXPECT_EQ(d.when_uninformative, c.when_uninformative);
@@ -90,6 +93,7 @@ TEST(PlanningYaml, StrictKeysAndValues) {
   expect_error_mentioning("planning: {primitives: {yaw_rates: []}}", "yaw_rates");
   expect_error_mentioning("planning: {primitives: {duration: -1}}", "duration");
   expect_error_mentioning("planning: {collision: {unknown: maybe}}", "maybe");
+  expect_error_mentioning("planning: {collision: {safety_margin: -0.1}}", "collision.safety_margin");
   expect_error_mentioning("planning: {preset: paper_x}", "paper_x");
   expect_error_mentioning("planning: {primitives: 3}", "planning.primitives");
   expect_error_mentioning("other: {}", "planning");
