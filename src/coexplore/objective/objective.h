@@ -26,6 +26,10 @@ class Objective {
   /// Information value of a sensor at `world_from_camera` (camera frame: z
   /// forward). Throws std::invalid_argument when the viewpoint is outside the map.
   virtual double score(const OccupancyGrid& map, const Eigen::Isometry3d& world_from_camera) const = 0;
+  /// Whether score() reads the cells' obstacle distance (eq. 1). When it does
+  /// not, a caller may skip the distance update and get the same scores.
+  /// Defaults to true, the safe answer.
+  virtual bool reads_distance() const { return true; }
 };
 
 /// Scores many viewpoints in parallel (oneTBB); the result does not depend on

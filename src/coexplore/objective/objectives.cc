@@ -20,6 +20,8 @@ class RayObjective final : public Objective {
     mask_.oavi = name_ == "oavi";
   }
   std::string_view name() const override { return name_; }
+  // Only OAVI's proximity term I_PA reads the distance (evaluate.cc).
+  bool reads_distance() const override { return mask_.oavi; }
   double score(const OccupancyGrid& map, const Eigen::Isometry3d& world_from_camera) const override {
     const ViewpointEvaluation ev = evaluate_viewpoint(map, world_from_camera, rays_, params_, mask_);
     return mask_.csqmi ? ev.csqmi : mask_.roi_csqmi ? ev.roi_csqmi : ev.oavi.oavi;

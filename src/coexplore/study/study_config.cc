@@ -63,9 +63,11 @@ StudyConfig load_study_config(const std::filesystem::path& path) {
 
     const YAML::Node trial = file.section("trial");
     check_keys(trial, "trial", {"resolution", "start_clearance", "robot_extra_downsample",
-                                "robot_noise_stddev", "human_noise_stddev"});
+                                "robot_noise_stddev", "human_noise_stddev", "always_update_distance"});
     c.trial.resolution = get_or(trial, "trial", "resolution", c.trial.resolution);
     c.trial.start_clearance = get_or(trial, "trial", "start_clearance", c.trial.start_clearance);
+    c.trial.always_update_distance =
+        get_or(trial, "trial", "always_update_distance", c.trial.always_update_distance);
     c.trial.robot_sim.extra_downsample =
         get_or(trial, "trial", "robot_extra_downsample", c.trial.robot_sim.extra_downsample);
     c.trial.robot_sim.noise_stddev = get_or(trial, "trial", "robot_noise_stddev", c.trial.robot_sim.noise_stddev);

@@ -13,6 +13,7 @@
 //     resolution: 0.3            # 0: the world's own
 //     start_clearance: 0.2
 //     robot_extra_downsample: 1  # every e-th ray of the robot camera's image
+//     always_update_distance: false  # eq. 1 even for objectives that never read it
 //     robot_noise_stddev: 0.0
 //     human_noise_stddev: 0.0
 //   robot: {...}                 # io/config.h sensor section

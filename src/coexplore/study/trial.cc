@@ -88,6 +88,11 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
   OccupancyGrid& map = *out.map;
   ScanIntegrator integrator(geom);
   const double d_max = config.robot.camera.max_range();
+  const auto objective = make_objective(objective_name, config.objective, config.robot.camera, geom);
+  // Eq. 1 only for an objective that reads the distance (or when asked).
+  const bool distance = config.always_update_distance || objective->reads_distance();
+  ScanOptions human_scan = config.human.scan_options(d_max);
+  human_scan.update_distance = human_scan.update_distance && distance;
 
   // t = 0: the human's one scan marks the ROI and is fused.
   const RoiFrustum roi(config.human.camera, world.human_pose, config.human.camera.max_range(),
@@ -95,7 +100,7 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
   mark_roi(map, roi);
   SimulatedCamera human_cam(config.human.camera, config.human_sim);
   const auto human_points = human_cam.capture(scene, world.human_pose, mix(seed, 2));
-  integrator.integrate(map, world.human_position(), human_points, config.human.scan_options(d_max));
+  integrator.integrate(map, world.human_position(), human_points, human_scan);
   // The ROI cells the human could not see: their first observation times tell
   // which part of the occluded region the robot explores first.
   std::vector<int64_t> occluded;
@@ -106,10 +111,10 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
   double early_sum = 0;
   int64_t early_n = 0;
 
-  const auto objective = make_objective(objective_name, config.objective, config.robot.camera, geom);
   const Planner planner(geom, config.planner);
   const SimulatedCamera robot_cam(config.robot.camera, config.robot_sim);
-  const ScanOptions robot_scan = config.robot.scan_options(d_max);
+  ScanOptions robot_scan = config.robot.scan_options(d_max);
+  robot_scan.update_distance = robot_scan.update_distance && distance;
   const double radius = config.planner.collision.robot_radius;
 
   // A seeded start in the 4 x 4 m box, clear of the true geometry and seen by

@@ -30,6 +30,10 @@ struct TrialConfig {
   PlannerConfig planner = PlannerConfig::PaperSim();
   /// Extra clearance (m) beyond the robot radius required at the start position.
   double start_clearance = 0.2;
+  /// Keep eq. 1's distance update when the objective never reads the distance
+  /// (CSQMI, ROI-CSQMI). Off by default: the update is two thirds of a scan's
+  /// cost, and skipping it changes no score, no motion and no output file.
+  bool always_update_distance = false;
 
   TrialConfig();
   /// Table I hardware settings (arena): 0.2 m cells, robot 2 m, human 6 m at

@@ -32,6 +32,9 @@ TEST(StudyConfigTest, ShippedConfigsLoad) {
   EXPECT_EQ(quick.plan.environments.size(), 4u);
   EXPECT_EQ(quick.plan.objectives.size(), 3u);
   EXPECT_NE(quick.resolved, sim.resolved);
+  EXPECT_FALSE(sim.trial.always_update_distance);
+  EXPECT_TRUE(load_study_config(write_config("always", "trial: {always_update_distance: true}\n"))
+                  .trial.always_update_distance);
 }
 
 TEST(StudyConfigTest, MistakesAreNamed) {
@@ -49,6 +52,7 @@ TEST(StudyConfigTest, MistakesAreNamed) {
   EXPECT_NE(message("study: {objectives: [oavi, nbv]}\n").find("nbv"), std::string::npos);
   EXPECT_NE(message("preset: paper_xx\n").find("paper_xx"), std::string::npos);
   EXPECT_NE(message("trial: {resolution: -1}\n").find("resolution"), std::string::npos);
+  EXPECT_NE(message("trial: {always_update_distance: maybe}\n").find("always_update_distance"), std::string::npos);
 }
 
 }  // namespace

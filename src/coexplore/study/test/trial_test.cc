@@ -62,6 +62,39 @@ TEST(TrialTest, SameSeedSameTrialOtherSeedOtherStart) {
   }
 }
 
+// CSQMI and ROI-CSQMI never read the obstacle distance, so a trial skips
+// eq. 1 for them: the same motions, entropies and cells as with the update,
+// bit for bit. OAVI reads it, so its map always carries distances.
+TEST(TrialTest, SkippingTheUnreadDistanceUpdateChangesNothing) {
+  const World world = load_world("two_walls");
+  auto finite_distances = [](const OccupancyGrid& m) {
+    return std::count_if(m.distance_data(), m.distance_data() + m.num_cells(),
+                         [](float d) { return std::isfinite(d); });
+  };
+  for (const char* objective : {"csqmi", "roi_csqmi", "oavi"}) {
+    TrialConfig with = short_config(15);
+    with.always_update_distance = true;
+    const TrialOutcome a = run_trial(world, objective, 5, short_config(15));
+    const TrialOutcome b = run_trial(world, objective, 5, with);
+    ASSERT_EQ(a.series.size(), b.series.size());
+    for (size_t i = 0; i < a.series.size(); ++i) {
+      EXPECT_EQ(a.series[i].x, b.series[i].x) << objective << " t=" << i;
+      EXPECT_EQ(a.series[i].y, b.series[i].y) << objective << " t=" << i;
+      EXPECT_EQ(a.series[i].yaw, b.series[i].yaw) << objective << " t=" << i;
+      EXPECT_EQ(a.series[i].roi_entropy, b.series[i].roi_entropy) << objective << " t=" << i;
+      EXPECT_EQ(a.series[i].map_entropy, b.series[i].map_entropy) << objective << " t=" << i;
+    }
+    EXPECT_TRUE(std::equal(a.map->log_odds_data(), a.map->log_odds_data() + a.map->num_cells(),
+                           b.map->log_odds_data()))
+        << objective;
+    EXPECT_GT(finite_distances(*b.map), 1000) << objective;
+    const bool reads = make_objective(objective, with.objective, with.robot.camera, a.map->geometry())->reads_distance();
+    EXPECT_EQ(reads, std::string(objective) == "oavi");
+    if (reads) EXPECT_EQ(finite_distances(*a.map), finite_distances(*b.map));
+    else EXPECT_EQ(finite_distances(*a.map), 0) << objective << ": the update was not skipped";
+  }
+}
+
 TEST(TrialTest, RejectsUnknownObjectiveAndBadConfig) {
   const World world = load_world("single_wall");
   EXPECT_THROW(run_trial(world, "nbv", 0, short_config(2)), std::invalid_argument);
