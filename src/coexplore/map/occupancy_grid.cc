@@ -22,13 +22,24 @@ void OccupancyGrid::set_log_odds(int64_t i, float l) {
 void OccupancyGrid::set_roi(int64_t i, bool in_roi) {
   if (in_roi == bool(flags_[i] & kRoi)) return;
   const double h = binary_entropy_log_odds(log_odds_[i]);
+  const Eigen::Matrix<int64_t, 3, 1> c = geom_.cell(i).cast<int64_t>();
   if (in_roi) {
     flags_[i] |= kRoi;
     roi_entropy_ += h;
+    ++roi_cells_;
+    roi_index_sum_ += c;
   } else {
     flags_[i] &= static_cast<uint8_t>(~kRoi);
     roi_entropy_ -= h;
+    --roi_cells_;
+    roi_index_sum_ -= c;
   }
+}
+
+std::optional<Eigen::Vector3d> OccupancyGrid::roi_centroid() const {
+  if (roi_cells_ == 0) return std::nullopt;
+  const Eigen::Vector3d mean_index = roi_index_sum_.cast<double>() / static_cast<double>(roi_cells_);
+  return geom_.min() + (mean_index.array() + 0.5).matrix() * geom_.resolution();
 }
 
 std::pair<double, double> OccupancyGrid::recompute_entropy_bits() const {

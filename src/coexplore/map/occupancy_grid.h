@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "coexplore/map/entropy.h"
@@ -63,6 +64,10 @@ class OccupancyGrid {
   /// Recomputes both sums from scratch (the running sums must agree with it).
   std::pair<double, double> recompute_entropy_bits() const;
   MapCounts counts() const;
+  /// The mean centre of the ROI cells, or nullopt when there are none. Kept
+  /// as exact integer sums of cell indices, so it costs nothing to read and
+  /// does not depend on the order the ROI was marked in.
+  std::optional<Eigen::Vector3d> roi_centroid() const;
 
   // Raw arrays, indexed by GridGeometry::linear, for hot loops.
   const float* log_odds_data() const { return log_odds_.data(); }
@@ -78,6 +83,8 @@ class OccupancyGrid {
   std::vector<float> distance_;
   double map_entropy_ = 0.0;
   double roi_entropy_ = 0.0;
+  int64_t roi_cells_ = 0;
+  Eigen::Matrix<int64_t, 3, 1> roi_index_sum_ = Eigen::Matrix<int64_t, 3, 1>::Zero();
 };
 
 }  // namespace coexplore

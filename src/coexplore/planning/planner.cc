@@ -67,20 +67,6 @@ double score_of(const Objective& objective, const OccupancyGrid& map, const Moti
                                          objective.name(), s, p.describe()));
   return s;
 }
-// The mean centre of the map's ROI cells, if it has any.
-std::optional<Eigen::Vector3d> roi_centroid(const OccupancyGrid& map) {
-  const GridGeometry& g = map.geometry();
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  int64_t n = 0;
-  for (int64_t i = 0; i < g.num_cells(); ++i) {
-    if (!map.roi(i)) continue;
-    sum += g.center(i);
-    ++n;
-  }
-  if (n == 0) return std::nullopt;
-  return sum / static_cast<double>(n);
-}
-
 }  // namespace
 
 PlanResult Planner::plan(const OccupancyGrid& map, const RobotState& state,
@@ -120,7 +106,7 @@ PlanResult Planner::plan(const OccupancyGrid& map, const RobotState& state,
     out.outcome = PlanOutcome::kBest;
   } else if (best >= 0 && config_.when_uninformative != UninformativePolicy::kTurn) {
     const std::optional<Eigen::Vector3d> roi =
-        config_.when_uninformative == UninformativePolicy::kTowardRoi ? roi_centroid(map) : std::nullopt;
+        config_.when_uninformative == UninformativePolicy::kTowardRoi ? map.roi_centroid() : std::nullopt;
     double best_key[2] = {std::numeric_limits<double>::infinity(), 0.0};
     for (int i = 0; i < out.num_forward; ++i) {
       const CandidateEvaluation& e = out.candidates[i];

@@ -98,6 +98,32 @@ TEST(OccupancyGrid, CountsByState) {
   EXPECT_EQ(grid.counts().roi, 1);
 }
 
+// The running ROI centroid against the mean of the ROI cells' centres, while
+// cells join and leave the ROI (twice-marked cells count once).
+TEST(OccupancyGrid, RoiCentroidIsTheMeanOfRoiCellCentres) {
+  for (bool planar : {false, true}) {
+    const GridGeometry geo = planar ? GridGeometry::Planar({-1, 2}, {5, 7}, 0.25)
+                                    : GridGeometry({-1, 2, 0}, {5, 7, 3}, 0.25);
+    OccupancyGrid g(geo);
+    EXPECT_FALSE(g.roi_centroid().has_value());
+    std::mt19937_64 rng(3);
+    std::uniform_int_distribution<int64_t> cell(0, g.num_cells() - 1);
+    for (int round = 0; round < 50; ++round) {
+      for (int k = 0; k < 40; ++k) g.set_roi(cell(rng), rng() % 3 != 0);
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      int64_t n = 0;
+      for (int64_t i = 0; i < g.num_cells(); ++i)
+        if (g.roi(i)) sum += geo.center(i), ++n;
+      ASSERT_EQ(g.roi_centroid().has_value(), n > 0);
+      if (n > 0) {
+        EXPECT_LT((*g.roi_centroid() - sum / double(n)).norm(), 1e-9) << round;
+      }
+    }
+    for (int64_t i = 0; i < g.num_cells(); ++i) g.set_roi(i, false);
+    EXPECT_FALSE(g.roi_centroid().has_value());
+  }
+}
+
 TEST(OccupancyGrid, DistanceOnlyDecreases) {
   OccupancyGrid grid(GridGeometry({0, 0, 0}, {1, 1, 1}, 0.5));
   grid.lower_distance(3, 2.0f);

@@ -90,8 +90,11 @@ TEST(TrialTest, SkippingTheUnreadDistanceUpdateChangesNothing) {
     EXPECT_GT(finite_distances(*b.map), 1000) << objective;
     const bool reads = make_objective(objective, with.objective, with.robot.camera, a.map->geometry())->reads_distance();
     EXPECT_EQ(reads, std::string(objective) == "oavi");
-    if (reads) EXPECT_EQ(finite_distances(*a.map), finite_distances(*b.map));
-    else EXPECT_EQ(finite_distances(*a.map), 0) << objective << ": the update was not skipped";
+    if (reads) {
+      EXPECT_EQ(finite_distances(*a.map), finite_distances(*b.map));
+    } else {
+      EXPECT_EQ(finite_distances(*a.map), 0) << objective << ": the update was not skipped";
+    }
   }
 }
 
