@@ -17,6 +17,7 @@
 //       turn_yaw_rate: 0.25        # rad/s
 //     collision:
 //       robot_radius: 0.3          # m
+//       safety_margin: 0.15        # m kept from blocking cells on top of the radius
 //       unknown: blocked           # blocked | free
 //       start_footprint_free: true
 //
