@@ -14,7 +14,7 @@ void CollisionConfig::validate() const {
         fmt::format("collision.robot_radius must be positive, got {}", robot_radius));
   if (!(safety_margin >= 0.0) || !std::isfinite(safety_margin))
     throw std::invalid_argument(
-        fmt::format("collision.safety_margin must be non-negative, got {}", safety_margin));
+        fmt::format("collision.safety_margin must be finite and >= 0 (m), got {}", safety_margin));
 }
 
 const char* to_string(CollisionReason reason) {
@@ -78,14 +78,28 @@ double CollisionChecker::box_distance2(const Eigen::Vector3d& p, const CellIndex
   return d2;
 }
 
-std::vector<CellIndex> CollisionChecker::footprint(const Eigen::Vector3d& p) const {
+std::vector<CellIndex> CollisionChecker::cells_within(const Eigen::Vector3d& p, double r) const {
   CellIndex c = geom_.cell_of(p);
   if (geom_.is_planar()) c.z() = 0;
-  const double r2 = checked_radius_ * checked_radius_;
   std::vector<CellIndex> out;
   for (const CellIndex& d : stencil_)
-    if (box_distance2(p, c + d) <= r2) out.push_back(c + d);
+    if (box_distance2(p, c + d) <= r * r) out.push_back(c + d);
   return out;
+}
+
+std::vector<CellIndex> CollisionChecker::footprint(const Eigen::Vector3d& p) const {
+  return cells_within(p, checked_radius_);
+}
+
+StartExemption CollisionChecker::start_exemption(const Eigen::Vector3d& p) const {
+  StartExemption e;
+  e.body = cells_within(p, body_radius());
+  for (const CellIndex& c : footprint(p)) {
+    if (std::find(e.body.begin(), e.body.end(), c) != e.body.end()) continue;
+    e.margin.push_back(c);
+    e.margin_distance2.push_back(box_distance2(p, c));
+  }
+  return e;
 }
 
 void CollisionChecker::validate_start(const OccupancyGrid& map, const Eigen::Vector3d& p) const {
@@ -105,15 +119,20 @@ void CollisionChecker::validate_start(const OccupancyGrid& map, const Eigen::Vec
 
 CollisionResult CollisionChecker::check_samples(const OccupancyGrid& map,
                                                 std::span<const Eigen::Vector3d> samples,
-                                                std::span<const CellIndex> exempt) const {
-  const double r2 = checked_radius_ * checked_radius_;
+                                                const StartExemption& exempt) const {
+  const double r2_occupied = checked_radius_ * checked_radius_;
+  const double r2_other = body_radius() * body_radius();  // unknown cells, outside the map
   const bool unknown_blocks = config_.unknown == UnknownPolicy::kBlocked;
   const float* lo = map.log_odds_data();
   const uint8_t* fl = map.flags_data();
   const CellIndex& dims = geom_.dims();
   const bool planar = geom_.is_planar();
-  auto is_exempt = [&](const CellIndex& c) {
-    return std::find(exempt.begin(), exempt.end(), c) != exempt.end();
+  // Body cells are free; a margin cell blocks a sample closer to it than the
+  // start (those stay further than the body radius, so r is kept clear).
+  auto is_exempt = [&](const CellIndex& c, double d2) {
+    if (std::find(exempt.body.begin(), exempt.body.end(), c) != exempt.body.end()) return true;
+    const auto m = std::find(exempt.margin.begin(), exempt.margin.end(), c);
+    return m != exempt.margin.end() && d2 >= exempt.margin_distance2[m - exempt.margin.begin()];
   };
   CollisionResult res;
   for (size_t s = 0; s < samples.size(); ++s) {
@@ -145,8 +164,9 @@ CollisionResult CollisionChecker::check_samples(const OccupancyGrid& map,
         }
       }
       if (why == CollisionReason::kNone) continue;
-      if (box_distance2(p, cell) > r2) continue;
-      if (is_exempt(cell)) continue;
+      const double d2 = box_distance2(p, cell);
+      if (d2 > (why == CollisionReason::kOccupied ? r2_occupied : r2_other)) continue;
+      if (is_exempt(cell, d2)) continue;
       res.reason = why;
       res.sample = static_cast<int>(s);
       res.cell = cell;
@@ -171,8 +191,8 @@ CollisionResult CollisionChecker::check(const OccupancyGrid& map, const MotionPr
   }
   const std::vector<double> times = primitive.sample_times(spacing);
   const std::vector<Eigen::Vector3d> samples = primitive.sample_positions(spacing);
-  std::vector<CellIndex> exempt;
-  if (config_.start_footprint_free) exempt = footprint(primitive.start().position);
+  StartExemption exempt;
+  if (config_.start_footprint_free) exempt = start_exemption(primitive.start().position);
   CollisionResult r = check_samples(map, samples, exempt);
   if (!r.feasible()) r.time = times[r.sample];
   return r;

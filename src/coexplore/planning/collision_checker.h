@@ -23,18 +23,22 @@ enum class UnknownPolicy {
 /// Parameters of the collision check.
 struct CollisionConfig {
   double robot_radius = 0.3;                    ///< m, radius of the sphere around the robot
-  /// m, extra clearance kept from every blocking cell. A thin obstacle that
+  /// m, extra clearance kept from every occupied cell. A thin obstacle that
   /// ends partway into a cell can leave that cell free in the map (rays
   /// grazing past the end outnumber the hits); half a cell of margin keeps
-  /// the sphere off such an end. The default is half the paper's 0.3 m cell.
+  /// the sphere off such an end. Unknown cells and the map's faces need none
+  /// (the sphere never enters them). The default is half the paper's 0.3 m cell.
   double safety_margin = 0.15;
   UnknownPolicy unknown = UnknownPolicy::kBlocked;
-  /// Cells the robot's sphere touches at the start of a primitive count as
-  /// free (the robot is there, so they cannot be solid; they are often unseen).
+  /// Cells the robot's body touches at the start of a primitive count as free
+  /// (the robot is there, so they cannot be solid; they are often unseen).
+  /// Cells only within the margin at the start block only the samples that
+  /// come closer to them, so a robot that finds itself too close to an
+  /// obstacle can hover, turn and back away, never approach.
   bool start_footprint_free = true;
 
   /// Throws std::invalid_argument for a non-positive or non-finite radius or a
-  /// negative or non-finite margin.
+  /// margin that is negative or not finite.
   void validate() const;
 };
 
@@ -53,6 +57,13 @@ struct CollisionResult {
   bool feasible() const { return reason == CollisionReason::kNone; }
 };
 
+/// The cells near a primitive's start that do not block it as others do.
+struct StartExemption {
+  std::vector<CellIndex> body;    ///< touched by the body sphere: free
+  std::vector<CellIndex> margin;  ///< only within the margin: block samples closer than the start
+  std::vector<double> margin_distance2;  ///< the start's squared distance to each margin cell
+};
+
 /// Checks spheres and primitives against one grid geometry. The stencil of
 /// cell offsets that a sphere centred anywhere in a cell can touch is
 /// precomputed; each candidate cell is first tested for being blocked (a flag
@@ -64,10 +75,13 @@ class CollisionChecker {
 
   const CollisionConfig& config() const { return config_; }
   const GridGeometry& geometry() const { return geom_; }
-  /// The radius each sample is checked with: sqrt(r^2 + (res/4)^2) + 1 mm +
-  /// margin, so that the sphere of radius r keeps the margin between samples
-  /// (res/2 apart) too.
+  /// The radius each sample is checked with against occupied cells:
+  /// sqrt(r^2 + (res/4)^2) + 1 mm + margin, so that the sphere of radius r
+  /// keeps the margin between samples (res/2 apart) too.
   double checked_radius() const { return checked_radius_; }
+  /// The radius against unknown cells and the map's faces, and the robot's
+  /// body at a start: the checked radius without the margin.
+  double body_radius() const { return checked_radius_ - config_.safety_margin; }
   /// Offsets (relative to the cell holding the centre) the checked sphere may touch.
   const std::vector<CellIndex>& stencil() const { return stencil_; }
 
@@ -78,17 +92,23 @@ class CollisionChecker {
   /// Throws std::invalid_argument when p is outside the map or in an occupied cell.
   void validate_start(const OccupancyGrid& map, const Eigen::Vector3d& p) const;
 
-  /// Checks the sphere at each sample in order; cells in `exempt` count as free.
+  /// The body and margin cells of a start at p (see CollisionConfig::start_footprint_free).
+  StartExemption start_exemption(const Eigen::Vector3d& p) const;
+
+  /// Checks the sphere at each sample in order, with `exempt`'s cells treated
+  /// as it says.
   CollisionResult check_samples(const OccupancyGrid& map, std::span<const Eigen::Vector3d> samples,
-                                std::span<const CellIndex> exempt) const;
-  /// Checks a primitive sampled at effective_spacing(step); the footprint at
-  /// its start is exempt when config().start_footprint_free. In a planar grid
-  /// any vertical motion is infeasible and z is ignored.
+                                const StartExemption& exempt) const;
+  /// Checks a primitive sampled at effective_spacing(step), with the start
+  /// exemption of its start when config().start_footprint_free. In a planar
+  /// grid any vertical motion is infeasible and z is ignored.
   CollisionResult check(const OccupancyGrid& map, const MotionPrimitive& primitive, double step) const;
 
  private:
   // Squared distance from p to the box of cell c (in-plane only for planar grids).
   double box_distance2(const Eigen::Vector3d& p, const CellIndex& c) const;
+  // The cells whose box a sphere of radius r <= checked_radius() at p touches.
+  std::vector<CellIndex> cells_within(const Eigen::Vector3d& p, double r) const;
 
   GridGeometry geom_;
   CollisionConfig config_;

@@ -33,7 +33,9 @@ PlannerConfig PlannerConfig::PaperHw() {
   PlannerConfig c;
   c.primitives = PrimitiveLibraryConfig::PaperHw();
   c.collision.robot_radius = 0.25;
-  c.collision.safety_margin = 0.1;  // half the hardware map's 0.2 m cell
+  // The arena's ceiling cells are 0.30 m above the flying height and the body
+  // radius is 0.256 m: a margin of 0.04 m is what fits under them.
+  c.collision.safety_margin = 0.04;
   return c;
 }
 

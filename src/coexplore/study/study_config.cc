@@ -10,10 +10,12 @@ namespace coexplore {
 namespace {
 
 nlohmann::json resolved_json(const StudyConfig& c, const std::string& yaml_text) {
-  // The plan plus the config document as written (canonical YAML dump): two
+  // The plan, the config document as written (canonical YAML dump) and the
+  // planner as resolved (so a changed default is a different study): two
   // configs that read the same give the same fingerprint.
   nlohmann::json j = to_json(c.plan);
   j["config"] = yaml_text;
+  j["planner"] = planner_config_to_yaml(c.trial.planner);
   return j;
 }
 

@@ -33,7 +33,8 @@ namespace coexplore {
 struct StudyConfig {
   StudyPlan plan;
   TrialConfig trial;
-  /// The resolved settings as JSON: what a study folder's fingerprint covers.
+  /// The plan, the config text and the resolved planner settings as JSON:
+  /// what a study folder's fingerprint covers.
   nlohmann::json resolved;
 };
 

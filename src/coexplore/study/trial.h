@@ -31,8 +31,8 @@ struct TrialConfig {
   /// Extra clearance (m) beyond the robot radius required at the start position.
   double start_clearance = 0.2;
   /// Keep eq. 1's distance update when the objective never reads the distance
-  /// (CSQMI, ROI-CSQMI). Off by default: the update is two thirds of a scan's
-  /// cost, and skipping it changes no score, no motion and no output file.
+  /// (CSQMI, ROI-CSQMI). Off by default: skipping it changes no score, no
+  /// motion and no output but the timings.
   bool always_update_distance = false;
 
   TrialConfig();

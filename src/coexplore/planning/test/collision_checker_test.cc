@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "coexplore/planning/primitive_library.h"
@@ -14,14 +15,16 @@ using testing::cell_box_distance2;
 using testing::fill_box;
 using testing::fill_free;
 
-// Brute force over every cell of the grid plus a ring of outside cells.
-CollisionReason brute_force(const OccupancyGrid& g, const Eigen::Vector3d& p, double r, bool unknown_blocks) {
+// Brute force over every cell of the grid plus a ring of outside cells:
+// occupied cells within r_occ block, unknown ones and the faces within r.
+CollisionReason brute_force(const OccupancyGrid& g, const Eigen::Vector3d& p, double r_occ, double r,
+                            bool unknown_blocks) {
   const GridGeometry& geo = g.geometry();
   for (int64_t i = 0; i < g.num_cells(); ++i) {
     const CellState s = g.state(i);
-    const bool blocked = s == CellState::kOccupied || (unknown_blocks && s == CellState::kUnknown);
-    if (blocked && cell_box_distance2(geo, i, p) <= r * r)
-      return s == CellState::kOccupied ? CollisionReason::kOccupied : CollisionReason::kUnknown;
+    const double d2 = cell_box_distance2(geo, i, p);
+    if (s == CellState::kOccupied && d2 <= r_occ * r_occ) return CollisionReason::kOccupied;
+    if (unknown_blocks && s == CellState::kUnknown && d2 <= r * r) return CollisionReason::kUnknown;
   }
   // Outside cells tile the space beyond each face: the sphere touches one
   // exactly when it reaches the face.
@@ -62,6 +65,7 @@ TEST(CollisionChecker, CheckedRadiusCoversTheGapBetweenSamples) {
 TEST(CollisionChecker, MatchesBruteForceOnRandomMaps) {
   std::mt19937_64 rng(7);
   int blocked = 0, n = 0;
+  int k_cfg = 0;
   for (double radius : {0.1, 0.3, 0.45, 0.7}) {
     for (bool planar : {false, true}) {
       const GridGeometry geo = planar ? GridGeometry::Planar({0, 0}, {3, 3}, 0.3)
@@ -77,13 +81,15 @@ TEST(CollisionChecker, MatchesBruteForceOnRandomMaps) {
       for (bool unknown_blocks : {true, false}) {
         CollisionConfig cfg;
         cfg.robot_radius = radius;
+        cfg.safety_margin = (k_cfg++ % 2) * 0.15;  // with and without a margin
         cfg.unknown = unknown_blocks ? UnknownPolicy::kBlocked : UnknownPolicy::kFree;
         const CollisionChecker chk(geo, cfg);
         for (int k = 0; k < 400; ++k) {
           Eigen::Vector3d p(u(rng) * 3, u(rng) * 3, planar ? 0.15 : u(rng) * 2.4);
           const Eigen::Vector3d one[1] = {p};
           const CollisionResult r = chk.check_samples(g, one, {});
-          const CollisionReason ref = brute_force(g, p, chk.checked_radius(), unknown_blocks);
+          const CollisionReason ref =
+              brute_force(g, p, chk.checked_radius(), chk.body_radius(), unknown_blocks);
           EXPECT_EQ(r.feasible(), ref == CollisionReason::kNone)
               << "r=" << radius << " planar=" << planar << " p=" << p.transpose()
               << " got " << to_string(r.reason) << " ref " << to_string(ref);
@@ -167,6 +173,45 @@ TEST(CollisionChecker, StartFootprintCountsAsFree) {
   EXPECT_EQ(CollisionChecker(geo, cfg).check(holes, lib.hover(s), 0.15).reason, CollisionReason::kUnknown);
 }
 
+// A robot that finds itself inside the margin of a wall (0.40 m from it:
+// beyond the body radius 0.310 m, within the checked 0.460 m) may hover, turn
+// and back away, but not approach or slide along the wall; a robot whose body
+// touches a never-seen cell may still fly through it.
+TEST(CollisionChecker, InsideTheMarginTheRobotMayOnlyRecede) {
+  const GridGeometry geo({0, 0, 0}, {9, 9, 3}, 0.3);
+  OccupancyGrid g(geo);
+  fill_free(g);
+  fill_box(g, {4.85, 0, 0}, {5.4, 9, 3}, testing::kOccLogOdds);  // wall face at x = 4.8
+  const CollisionChecker chk(geo, {});
+  ASSERT_NEAR(chk.body_radius(), std::hypot(0.3, 0.075) + 1e-3, 1e-12);
+  const PrimitiveLibrary lib(PrimitiveLibraryConfig::PaperSim());
+  const RobotState facing = RobotState::At({4.4, 4.5, 1.5}, 0.0);  // 0.40 m from the face
+  const StartExemption e = chk.start_exemption(facing.position);
+  auto in_wall = [&](const CellIndex& c) { return g.state(geo.linear(c)) == CellState::kOccupied; };
+  EXPECT_TRUE(std::none_of(e.body.begin(), e.body.end(), in_wall));
+  EXPECT_TRUE(std::any_of(e.margin.begin(), e.margin.end(), in_wall));
+  EXPECT_TRUE(chk.check(g, lib.hover(facing), 0.15).feasible());
+  EXPECT_TRUE(chk.check(g, lib.turn_in_place(facing)[0], 0.15).feasible());
+  EXPECT_EQ(chk.check(g, MotionPrimitive(facing, {0.3, 0, 0}, 2.0, 0.0), 0.15).reason,
+            CollisionReason::kOccupied);  // towards the wall
+  const RobotState away = RobotState::At({4.4, 4.5, 1.5}, M_PI);
+  EXPECT_TRUE(chk.check(g, MotionPrimitive(away, {0.75, 0, 0}, 2.0, 0.0), 0.15).feasible());
+  const RobotState along = RobotState::At({4.4, 4.5, 1.5}, M_PI_2);
+  EXPECT_EQ(chk.check(g, MotionPrimitive(along, {0.75, 0, 0}, 2.0, 0.0), 0.15).reason,
+            CollisionReason::kOccupied);
+  // An unseen cell the body covers at the start does not block.
+  const RobotState open = RobotState::At({2.0, 4.5, 1.5}, 0.0);
+  const CellIndex ahead = geo.cell_of(Eigen::Vector3d(2.25, 4.5, 1.5));
+  OccupancyGrid unknown_ahead(geo);
+  for (int64_t i = 0; i < g.num_cells(); ++i)
+    if (i != geo.linear(ahead)) unknown_ahead.set_log_odds(i, g.log_odds_data()[i]);
+  const MotionPrimitive go(open, {0.75, 0, 0}, 2.0, 0.0);
+  EXPECT_TRUE(chk.check(unknown_ahead, go, 0.15).feasible());
+  CollisionConfig strict;
+  strict.start_footprint_free = false;
+  EXPECT_EQ(CollisionChecker(geo, strict).check(unknown_ahead, go, 0.15).reason, CollisionReason::kUnknown);
+}
+
 TEST(CollisionChecker, StartValidation) {
   const GridGeometry geo({0, 0, 0}, {6, 6, 3}, 0.3);
   OccupancyGrid g(geo);
@@ -197,7 +242,7 @@ TEST(CollisionChecker, StartValidation) {
 // inside the cell [0.6, 0.9), which grazing rays left free; the map holds
 // the wall from x = 0.9 on. A robot at (0.72, 0.27 past the face) is 0.28 m
 // from the true corner. Without a margin the checker accepts it (the nearest
-// occupied cell is 0.31 m away); half a cell of margin rejects it, and any
+// occupied cell is 0.325 m away); half a cell of margin rejects it, and any
 // accepted position keeps the robot radius from an end anywhere in the
 // free half of that cell.
 TEST(CollisionChecker, SafetyMarginKeepsTheSphereOffAWallEndInsideAFreeCell) {

@@ -42,6 +42,19 @@ TEST(TrialTest, ShortTrialIsSafeAndReducesEntropy) {
   }
 }
 
+// The hardware setting: the arena's ceiling cells are 0.30 m above the flying
+// height, so a margin that reached them would leave the robot turning in place.
+TEST(TrialTest, ArenaRobotFliesUnderTheCeiling) {
+  const World world = load_world("arena");
+  TrialConfig c = TrialConfig::PaperHw();
+  c.duration_s = 20;
+  for (const char* objective : {"roi_csqmi", "oavi"}) {
+    const TrialOutcome o = run_trial(world, objective, 1, c);
+    EXPECT_EQ(o.summary.collisions, 0) << objective;
+    EXPECT_GT(o.summary.distance_m, 2.0) << objective << ": the robot should fly, not turn in place";
+  }
+}
+
 TEST(TrialTest, SameSeedSameTrialOtherSeedOtherStart) {
   const World world = load_world("two_walls");
   const TrialOutcome a = run_trial(world, "oavi", 7, short_config(8));
@@ -80,6 +93,7 @@ TEST(TrialTest, SkippingTheUnreadDistanceUpdateChangesNothing) {
     for (size_t i = 0; i < a.series.size(); ++i) {
       EXPECT_EQ(a.series[i].x, b.series[i].x) << objective << " t=" << i;
       EXPECT_EQ(a.series[i].y, b.series[i].y) << objective << " t=" << i;
+      EXPECT_EQ(a.series[i].z, b.series[i].z) << objective << " t=" << i;
       EXPECT_EQ(a.series[i].yaw, b.series[i].yaw) << objective << " t=" << i;
       EXPECT_EQ(a.series[i].roi_entropy, b.series[i].roi_entropy) << objective << " t=" << i;
       EXPECT_EQ(a.series[i].map_entropy, b.series[i].map_entropy) << objective << " t=" << i;
@@ -87,6 +101,14 @@ TEST(TrialTest, SkippingTheUnreadDistanceUpdateChangesNothing) {
     EXPECT_TRUE(std::equal(a.map->log_odds_data(), a.map->log_odds_data() + a.map->num_cells(),
                            b.map->log_odds_data()))
         << objective;
+    EXPECT_TRUE(std::equal(a.map->flags_data(), a.map->flags_data() + a.map->num_cells(), b.map->flags_data()))
+        << objective;
+    EXPECT_EQ(a.trajectory, b.trajectory) << objective;
+    EXPECT_EQ(a.summary.collisions, b.summary.collisions) << objective;
+    EXPECT_EQ(a.summary.fallbacks, b.summary.fallbacks) << objective;
+    EXPECT_EQ(a.summary.distance_m, b.summary.distance_m) << objective;
+    EXPECT_EQ(a.summary.time_in_roi_fraction, b.summary.time_in_roi_fraction) << objective;
+    EXPECT_EQ(a.summary.early_occluded_distance_m, b.summary.early_occluded_distance_m) << objective;
     EXPECT_GT(finite_distances(*b.map), 1000) << objective;
     const bool reads = make_objective(objective, with.objective, with.robot.camera, a.map->geometry())->reads_distance();
     EXPECT_EQ(reads, std::string(objective) == "oavi");
