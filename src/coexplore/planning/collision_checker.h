@@ -1,8 +1,9 @@
 #pragma once
 // Collision checking of motion primitives against the occupancy grid: a
 // sphere of the robot's radius at samples no further apart than half a cell
-// must not touch an occupied cell, leave the map, or (by default) touch
-// unknown space. The cells the robot covers at the start count as free.
+// must keep a safety margin from occupied cells, stay in the map and (by
+// default) out of unknown space. The cells the robot covers at the start
+// count as free.
 
 #include <Eigen/Core>
 #include <span>

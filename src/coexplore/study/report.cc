@@ -120,20 +120,34 @@ std::vector<ClaimCheck> check_claims(const std::vector<GroupStats>& groups, doub
     out.push_back(c);
   }
   {  // 3. CSQMI reduces total map entropy fastest.
+    // "Fastest" is a rate, so it is judged on the whole curve (its mean over
+    // the trial, as claim 2 judges the ROI curve); the reductions at the end
+    // are shown beside it, and claim 4 judges those.
     ClaimCheck c{"CSQMI reduces the total map entropy fastest", "", "", Verdict::kNotTestable,
-                 fmt::format("map entropy reduction at {} s: CSQMI largest in every environment (direction: on average)", end)};
+                 "mean map entropy reduction over the whole trial (area under the curve / duration): CSQMI largest in "
+                 "every environment (direction: on average)"};
     const auto envs = envs_with(t, {"csqmi", "roi_csqmi", "oavi"});
     if (!envs.empty()) {
       int wins = 0;
-      std::vector<double> cs, ro, oa;
+      std::vector<double> cs, ro, oa, cs_end, ro_end, oa_end;
       for (const auto& e : envs) {
-        cs.push_back(map_reduction_at(*t.at(e).at("csqmi"), end));
-        ro.push_back(map_reduction_at(*t.at(e).at("roi_csqmi"), end));
-        oa.push_back(map_reduction_at(*t.at(e).at("oavi"), end));
+        auto mean_reduction = [&](const char* o) {
+          const GroupStats& g = *t.at(e).at(o);
+          return g.map_mean.front() - average(g.map_mean);
+        };
+        cs.push_back(mean_reduction("csqmi"));
+        ro.push_back(mean_reduction("roi_csqmi"));
+        oa.push_back(mean_reduction("oavi"));
+        cs_end.push_back(map_reduction_at(*t.at(e).at("csqmi"), end));
+        ro_end.push_back(map_reduction_at(*t.at(e).at("roi_csqmi"), end));
+        oa_end.push_back(map_reduction_at(*t.at(e).at("oavi"), end));
         wins += cs.back() > ro.back() && cs.back() > oa.back();
       }
-      c.ours = fmt::format("reductions CSQMI {:.0f}, ROI-CSQMI {:.0f}, OAVI {:.0f} bits; CSQMI largest in {}/{} environments",
-                           average(cs), average(ro), average(oa), wins, envs.size());
+      c.ours = fmt::format(
+          "mean reductions CSQMI {:.0f}, ROI-CSQMI {:.0f}, OAVI {:.0f} bits; CSQMI largest in {}/{} environments "
+          "(at {} s: CSQMI {:.0f}, ROI-CSQMI {:.0f}, OAVI {:.0f})",
+          average(cs), average(ro), average(oa), wins, envs.size(), end, average(cs_end), average(ro_end),
+          average(oa_end));
       c.verdict = wins == static_cast<int>(envs.size())                  ? Verdict::kReproduced
                   : (average(cs) > average(ro) && average(cs) > average(oa)) ? Verdict::kDirectionOnly
                                                                            : Verdict::kNotReproduced;
