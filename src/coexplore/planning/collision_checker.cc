@@ -42,6 +42,12 @@ CollisionChecker::CollisionChecker(const GridGeometry& geometry, const Collision
   checked_radius_ = std::sqrt(config_.robot_radius * config_.robot_radius + 0.0625 * res * res) + 1e-3 +
                     config_.safety_margin;
   const double r = checked_radius_;
+  // A sphere wider than the map fits nowhere (and would build a huge stencil).
+  const double span = (geom_.max() - geom_.min()).maxCoeff();
+  if (!(2.0 * r < span))
+    throw std::invalid_argument(fmt::format(
+        "collision: robot_radius + safety_margin ({} m, checked as {:.3f} m) does not fit in the {} m map",
+        config_.robot_radius + config_.safety_margin, r, span));
   // A centre anywhere in cell 0 is at least (|d| - 1) * res from cell d along
   // each axis, so these offsets are all the cells the sphere can touch.
   const int k = static_cast<int>(std::ceil(r / res)) + 1;

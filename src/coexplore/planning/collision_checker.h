@@ -71,7 +71,8 @@ struct StartExemption {
 /// and a log-odds read) and only blocked cells get the exact sphere-box test.
 class CollisionChecker {
  public:
-  /// Validates the config.
+  /// Validates the config; throws std::invalid_argument when the checked
+  /// sphere is wider than the map.
   CollisionChecker(const GridGeometry& geometry, const CollisionConfig& config);
 
   const CollisionConfig& config() const { return config_; }

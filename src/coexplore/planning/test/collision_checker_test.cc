@@ -231,7 +231,7 @@ TEST(CollisionChecker, StartValidation) {
   CollisionConfig bad;
   bad.robot_radius = 0.0;
   EXPECT_THROW(CollisionChecker(geo, bad), std::invalid_argument);
-  for (double m : {-0.01, std::nan("")}) {
+  for (double m : {-0.01, std::nan(""), 1e9}) {
     CollisionConfig neg;
     neg.safety_margin = m;
     EXPECT_THROW(CollisionChecker(geo, neg), std::invalid_argument) << m;
