@@ -34,6 +34,14 @@ class PlannerTest : public ::testing::Test {
   GridGeometry geo;
   OccupancyGrid g;
   PlannerConfig cfg = PlannerConfig::PaperSim();
+  /// Scores nothing: every primitive is uninformative.
+  const FunctionObjective zero{[](const Eigen::Isometry3d&) { return 0.0; }};
+  /// At the middle of the free grid, turning right.
+  static RobotState turning_right() {
+    RobotState s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
+    s.yaw_rate = -0.1;
+    return s;
+  }
 };
 
 TEST_F(PlannerTest, WallAheadChosenPrimitiveKeepsRadiusClear) {
@@ -99,9 +107,8 @@ TEST_F(PlannerTest, BoxedInTurnsInPlace) {
 TEST_F(PlannerTest, ZeroScoresEverywhereFlyStraightAndLevel) {
   cfg.when_uninformative = UninformativePolicy::kStraight;
   const Planner planner(geo, cfg);
-  RobotState s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
-  s.yaw_rate = -0.1;
-  const PlanResult r = planner.plan(g, s, FunctionObjective([](const Eigen::Isometry3d&) { return 0.0; }));
+  const RobotState s = turning_right();
+  const PlanResult r = planner.plan(g, s, zero);
   EXPECT_EQ(r.num_feasible_forward(), r.num_forward);
   ASSERT_EQ(r.outcome, PlanOutcome::kUninformative);
   EXPECT_EQ(r.chosen_primitive().kind(), PrimitiveKind::kForward);
@@ -121,7 +128,6 @@ TEST_F(PlannerTest, ZeroScoresEverywhereHeadForTheRoi) {
   const Planner planner(geo, cfg);
   ASSERT_EQ(cfg.when_uninformative, UninformativePolicy::kTowardRoi);  // the default
   const RobotState s = RobotState::At({3.0, 4.5, 1.5}, 0.0);
-  const FunctionObjective zero([](const Eigen::Isometry3d&) { return 0.0; });
   auto mark_roi = [&](double y0, double y1) {
     for (int64_t i = 0; i < g.num_cells(); ++i) {
       const double y = geo.center(i).y();
@@ -148,9 +154,8 @@ TEST_F(PlannerTest, ZeroScoresEverywhereHeadForTheRoi) {
 TEST_F(PlannerTest, ZeroScoresEverywhereTurnInPlaceUnderTurnPolicy) {
   cfg.when_uninformative = UninformativePolicy::kTurn;
   const Planner planner(geo, cfg);
-  RobotState s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
-  s.yaw_rate = -0.1;
-  const PlanResult r = planner.plan(g, s, FunctionObjective([](const Eigen::Isometry3d&) { return 0.0; }));
+  const RobotState s = turning_right();
+  const PlanResult r = planner.plan(g, s, zero);
   EXPECT_EQ(r.num_feasible_forward(), r.num_forward);
   ASSERT_EQ(r.outcome, PlanOutcome::kFallbackTurn);
   EXPECT_LT(r.chosen_primitive().command().yaw_rate, 0.0);  // keeps the current turn direction
@@ -183,7 +188,7 @@ TEST_F(PlannerTest, NoSafeMotionReturnsHoverFlagged) {
   EXPECT_FALSE(r.candidates[r.chosen].feasible());
   // At rest at the same spot hovering is fine.
   s.v_x = 0.0;
-  const PlanResult rest = Planner(geo, cfg).plan(g, s, FunctionObjective([](const Eigen::Isometry3d&) { return 0.0; }));
+  const PlanResult rest = Planner(geo, cfg).plan(g, s, zero);
   EXPECT_EQ(rest.outcome, PlanOutcome::kFallbackTurn);
 }
 
