@@ -2,7 +2,9 @@
 // enumerating all 2^C maps, and the band approximation's error.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -292,6 +294,40 @@ TEST(BeamCsqmi, BandPassesMatchThePlainFormulaOnClusteredBeams) {
     }
   }
   RecordProperty("clustered_max_rel_error", std::to_string(worst));
+}
+
+TEST(BeamCsqmi, Avx2AndSse2BandLoopsGiveTheSameBits) {
+  // The band pair loop runs as AVX2 where the CPU has it and as SSE2
+  // elsewhere; a study must not depend on which. Same lanes, same operations,
+  // same order of sums: the values are equal bit for bit, on sparse and on
+  // clustered beams of every length up to 80 cells.
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+  std::mt19937_64 rng(43);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  CsqmiScratch s;
+  int compared = 0;
+  for (int r = 0; r < 400; ++r) {
+    std::vector<double> o, mu;
+    double m = 0.0;
+    const size_t c = 1 + size_t(r % 80);
+    const double spacing = r % 2 ? 0.3 : 0.02 + 0.3 * u(rng);
+    for (size_t i = 0; i < c; ++i) {
+      m += spacing * (0.05 + 1.5 * u(rng));
+      o.push_back(u(rng) < 0.5 ? 0.5 : 0.02 + 0.96 * u(rng));
+      mu.push_back(m);
+    }
+    const double max_range = m + 0.3 * u(rng);
+    for (double band : {3.0, 6.0}) {
+      const bool was = detail::set_band_avx2(true);
+      const double avx2 = beam_csqmi(o, mu, max_range, 0.1, band, s);
+      detail::set_band_avx2(false);
+      const double sse2 = beam_csqmi(o, mu, max_range, 0.1, band, s);
+      detail::set_band_avx2(was);
+      EXPECT_EQ(std::bit_cast<uint64_t>(avx2), std::bit_cast<uint64_t>(sse2)) << r << " " << band;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 800);
 }
 
 }  // namespace
