@@ -1,11 +1,11 @@
 #include "coexplore/objective/beam.h"
 
 #include "coexplore/objective/fast_exp.h"
+#include "coexplore/objective/simd.h"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #if defined(__SSE2__)
@@ -76,19 +76,11 @@ template <class Lanes>
   sums.s3 += b_total;
 }
 
-// Four lanes as GCC vector extensions: each operation is lowered lane by lane
-// to whatever the target has (one AVX2 instruction; scalar code elsewhere).
-// -Wpsabi notes that 32-byte vectors pass differently with AVX: they never
-// cross a call that is not inlined.
-#pragma GCC diagnostic ignored "-Wpsabi"
-using f64x4 = double __attribute__((vector_size(32)));
-using i64x4 = int64_t __attribute__((vector_size(32)));
-
-[[gnu::always_inline]] inline f64x4 load4(const double* p) {
-  f64x4 r;
-  std::memcpy(&r, p, sizeof r);
-  return r;
-}
+// The four lanes as GCC vector extensions (simd.h): one AVX2 instruction per
+// operation in band_sums_avx2, the target's own code where there is no dispatch.
+using simd::f64x4;
+using simd::i64x4;
+using simd::load4;
 
 struct VectorLanes {
   struct Sums {
@@ -211,13 +203,11 @@ struct Sse2Lanes {
 #endif
 
 #if defined(__x86_64__) && !defined(__AVX2__)
-// VectorLanes compiled for AVX2 and chosen at run time (no FMA in the target,
-// so nothing is contracted and the bits stay Sse2Lanes').
+// VectorLanes compiled for AVX2 and chosen at run time: the same bits as Sse2Lanes.
 [[gnu::target("avx2")]] void band_sums_avx2(const double* p, const double* v, const double* mu, size_t n,
                                             const BandConstants& c, CsqmiSums& sums) {
   band_passes<VectorLanes>(p, v, mu, n, c, sums);
 }
-bool g_use_avx2 = __builtin_cpu_supports("avx2");
 #endif
 
 // The three sums with the band kernel (band below 8 sigma).
@@ -225,7 +215,7 @@ CsqmiSums band_sums(const double* p, const double* v, const double* mu, size_t n
   const BandConstants c(inv4s2, cut);
   CsqmiSums sums;
 #if defined(__x86_64__) && !defined(__AVX2__)
-  if (g_use_avx2) {
+  if (simd::use_avx2()) {
     band_sums_avx2(p, v, mu, n, c, sums);
   } else {
     band_passes<Sse2Lanes>(p, v, mu, n, c, sums);
@@ -237,19 +227,6 @@ CsqmiSums band_sums(const double* p, const double* v, const double* mu, size_t n
 }
 
 }  // namespace
-
-namespace detail {
-bool set_band_avx2(bool on) {
-#if defined(__x86_64__) && !defined(__AVX2__)
-  const bool was = g_use_avx2;
-  g_use_avx2 = on && __builtin_cpu_supports("avx2");
-  return was;
-#else
-  (void)on;
-  return false;
-#endif
-}
-}  // namespace detail
 
 namespace {
 

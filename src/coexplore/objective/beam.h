@@ -73,13 +73,6 @@ inline CsqmiBeam csqmi_begin(CsqmiScratch& scratch, size_t max_cells) {
 /// taken and its running products stay in registers while cells are added.
 double csqmi_finish(CsqmiBeam beam, double max_range, double sigma, double band_sigmas);
 
-namespace detail {
-/// Test hook: selects the AVX2 build of the band pair loop (when the CPU has
-/// AVX2) or the SSE2 one, and returns the previous choice. Both give the same
-/// bits; the default is AVX2 where available. Not thread-safe.
-bool set_band_avx2(bool on);
-}  // namespace detail
-
 /// CSQMI of one beam in bits, exactly the three-term formula of method.md
 /// section 4 (events e_1..e_C and e_0 at mu_0 = max_range, kernel K of variance
 /// 2 sigma^2). With band_sigmas finite, K is taken as 0 for |x| > band_sigmas *

@@ -51,7 +51,8 @@ struct LogOddsMemo {
 
 // Per-thread work arrays, grown once and reused: scoring allocates nothing per ray.
 struct Scratch {
-  std::vector<RayCell> cells;
+  std::vector<int64_t> index;  // four rays' cells, lane-interleaved (RayCaster::cast4)
+  std::vector<double> mu;
   CsqmiScratch csqmi, roi_csqmi;
   LogOddsMemo memo;
 };
@@ -105,13 +106,15 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
   Scratch& s = thread_scratch();
   s.memo.configure(ClampRule::from(params));
   const size_t cap = RayCaster::max_ray_cells(g, range);
-  if (s.cells.size() < 2 * cap) s.cells.resize(2 * cap);
-  RayCell* const cells_a = s.cells.data();
-  RayCell* const cells_b = cells_a + cap;
+  if (s.index.size() < 4 * cap) {
+    s.index.resize(4 * cap);
+    s.mu.resize(4 * cap);
+  }
   const RayCaster caster(g, origin);
   ViewpointEvaluation ev;
-  // One ray's cells into every selected objective, rays in pattern order.
-  auto add_ray = [&](const RayCell* cells, size_t n) {
+  // One ray's cells into every selected objective, rays in pattern order:
+  // cell i of the ray is index[4 i], mu[4 i] (cast4's lanes).
+  auto add_ray = [&](const int64_t* index, const double* mus, size_t n) {
     if (n == 0) return;
     // A certain-occupied cell (o = 1) ends a CSQMI beam exactly: every later
     // event has probability 0, and the later cells' q_j factors cancel between
@@ -129,7 +132,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     OaviTerms t;
     double pv = 1.0;
     for (size_t i = 0; i < n; ++i) {
-      const int64_t idx = cells[i].index;
+      const int64_t idx = index[4 * i];
       const uint8_t f = flags[idx];
       const bool observed = f & OccupancyGrid::kObserved;
       const bool roi = f & OccupancyGrid::kRoi;
@@ -138,12 +141,12 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
       CsqmiCellFactors cf{0.5, 0.5};
       if (observed) s.memo.lookup(log_odds[idx], o, h, cf);
       if (mask.csqmi && csqmi_open && o != 0.0) {
-        beam.add(o, cf, cells[i].mu);
+        beam.add(o, cf, mus[4 * i]);
         csqmi_open = o != 1.0;
         csqmi_all_roi = csqmi_all_roi && roi;
       }
       if (mask.roi_csqmi && roi_open && roi && o != 0.0) {
-        roi_beam.add(o, cf, cells[i].mu);
+        roi_beam.add(o, cf, mus[4 * i]);
         roi_open = o != 1.0;
       }
       if (mask.oavi) {
@@ -176,17 +179,18 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     }
     if (mask.oavi) ev.oavi += t;
   };
-  // Rays cast two at a time (RayCaster::cast2), then scored one after the other.
+  // Rays cast four at a time (RayCaster::cast4), then scored one after the other.
   const auto& dirs = rays.directions;
   auto world_dir = [&](size_t k) { return rays.world_frame ? dirs[k] : Eigen::Vector3d(rot * dirs[k]); };
-  size_t k = 0;
-  for (; k + 1 < dirs.size(); k += 2) {
-    size_t na = 0, nb = 0;
-    caster.cast2(world_dir(k), world_dir(k + 1), range, cells_a, cells_b, na, nb);
-    add_ray(cells_a, na);
-    add_ray(cells_b, nb);
+  for (size_t k = 0; k < dirs.size(); k += 4) {
+    const size_t group = std::min<size_t>(4, dirs.size() - k);
+    // A short last group repeats its last ray; the copies are not scored.
+    Eigen::Vector3d d[4];
+    for (size_t r = 0; r < 4; ++r) d[r] = world_dir(k + std::min(r, group - 1));
+    size_t count[4];
+    caster.cast4(d, range, s.index.data(), s.mu.data(), count);
+    for (size_t r = 0; r < group; ++r) add_ray(s.index.data() + r, s.mu.data() + r, count[r]);
   }
-  if (k < dirs.size()) add_ray(cells_a, caster.cast(world_dir(k), range, cells_a));
   return ev;
 }
 

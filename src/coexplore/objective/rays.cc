@@ -1,5 +1,7 @@
 #include "coexplore/objective/rays.h"
 
+#include "coexplore/objective/simd.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -143,5 +145,90 @@ void RayCaster::cast2(const Eigen::Vector3d& dir0, const Eigen::Vector3d& dir1, 
   n0 = alive0 ? walk(w0, max_range, out0, 0) : 0;
   n1 = alive1 ? walk(w1, max_range, out1, 0) : 0;
 }
+
+void RayCaster::cast4(const Eigen::Vector3d (&dirs)[4], double max_range, int64_t* index, double* mu,
+                      size_t (&count)[4]) const {
+#if defined(__x86_64__) && !defined(__AVX2__)
+  if (simd::use_avx2()) {
+    Walk w[4];
+    bool alive[4];
+    for (int k = 0; k < 4; ++k) {
+      w[k] = start(dirs[k]);
+      alive[k] = leave_origin(w[k], max_range);
+    }
+    cast4_avx2(w, alive, max_range, index, mu, count);
+    return;
+  }
+#endif
+  // Two pairs through cast2, then interleaved.
+  thread_local std::vector<RayCell> cells;
+  const size_t cap = max_ray_cells(res_, max_range);
+  if (cells.size() < 4 * cap) cells.resize(4 * cap);
+  RayCell* out[4] = {cells.data(), cells.data() + cap, cells.data() + 2 * cap, cells.data() + 3 * cap};
+  cast2(dirs[0], dirs[1], max_range, out[0], out[1], count[0], count[1]);
+  cast2(dirs[2], dirs[3], max_range, out[2], out[3], count[2], count[3]);
+  for (size_t k = 0; k < 4; ++k) {
+    for (size_t i = 0; i < count[k]; ++i) {
+      index[4 * i + k] = out[k][i].index;
+      mu[4 * i + k] = out[k][i].mu;
+    }
+  }
+}
+
+#if defined(__x86_64__) && !defined(__AVX2__)
+// Lane k is ray k; walk()'s operations as lane masks, as in cast2. A ray that
+// ends stops counting but keeps stepping (its stores land past its last cell,
+// inside the arrays) until all four have ended: the four rays of a pattern row
+// are neighbours of nearly the same length, and one loop beat finishing the
+// others alone.
+[[gnu::target("avx2")]] void RayCaster::cast4_avx2(Walk (&w)[4], const bool (&alive)[4], double max_range,
+                                                   int64_t* index, double* mu, size_t (&count)[4]) const {
+  using simd::f64x4;
+  using simd::i64x4;
+  f64x4 tx, ty, tz, dtx, dty, dtz, t_enter;
+  i64x4 dix, diy, diz, lx, ly, lz, idx, active;
+  for (int k = 0; k < 4; ++k) {
+    tx[k] = w[k].t[0];
+    ty[k] = w[k].t[1];
+    tz[k] = w[k].t[2];
+    dtx[k] = w[k].dt[0];
+    dty[k] = w[k].dt[1];
+    dtz[k] = w[k].dt[2];
+    dix[k] = w[k].di[0];
+    diy[k] = w[k].di[1];
+    diz[k] = w[k].di[2];
+    lx[k] = w[k].left[0];
+    ly[k] = w[k].left[1];
+    lz[k] = w[k].left[2];
+    idx[k] = w[k].idx;
+    t_enter[k] = w[k].t_enter;
+    active[k] = alive[k] ? -1 : 0;
+  }
+  i64x4 n_cells = {0, 0, 0, 0};
+  const f64x4 range = {max_range, max_range, max_range, max_range};
+  for (size_t n = 0; active[0] | active[1] | active[2] | active[3]; ++n) {
+    const i64x4 x_lt_y = tx < ty;
+    const f64x4 t_xy = x_lt_y ? tx : ty;
+    const i64x4 xy_lt_z = t_xy < tz;
+    const f64x4 t_next = xy_lt_z ? t_xy : tz;
+    const f64x4 m = 0.5 * (t_enter + (t_next < range ? t_next : range));
+    simd::store4(index + 4 * n, idx);
+    simd::store4(mu + 4 * n, m);
+    n_cells -= active;  // active lanes are -1
+    const i64x4 ax = xy_lt_z & x_lt_y, ay = xy_lt_z & ~x_lt_y, az = ~xy_lt_z;
+    // A chosen axis's count goes 0 -> -1 when the next cell is outside the grid.
+    lx += ax;
+    ly += ay;
+    lz += az;
+    active &= ~((t_next >= range) | ((lx | ly | lz) < 0));
+    idx += (ax & dix) | (ay & diy) | (az & diz);
+    tx += (f64x4)((i64x4)dtx & ax);
+    ty += (f64x4)((i64x4)dty & ay);
+    tz += (f64x4)((i64x4)dtz & az);
+    t_enter = t_next;
+  }
+  for (int k = 0; k < 4; ++k) count[k] = static_cast<size_t>(n_cells[k]);
+}
+#endif
 
 }  // namespace coexplore

@@ -67,7 +67,11 @@ class RayCaster {
 
   /// Upper bound on the cells one ray of `max_range` yields.
   static size_t max_ray_cells(const GridGeometry& g, double max_range) {
-    return static_cast<size_t>(3.0 * (max_range / g.resolution() + 2.0)) + 4;
+    return max_ray_cells(g.resolution(), max_range);
+  }
+  /// The same bound for cells of side `resolution`.
+  static size_t max_ray_cells(double resolution, double max_range) {
+    return static_cast<size_t>(3.0 * (max_range / resolution + 2.0)) + 4;
   }
 
   /// Writes the cells of the ray along unit `dir` out to `max_range` to `out`
@@ -77,6 +81,14 @@ class RayCaster {
     if (!leave_origin(w, max_range)) return 0;
     return walk(w, max_range, out, 0);
   }
+
+  /// Casts four rays at once, bit for bit as four cast() calls, into
+  /// lane-interleaved arrays: cell i of ray k is index[4 i + k], mu[4 i + k],
+  /// and ray k has count[k] cells. index and mu must hold 4 * max_ray_cells
+  /// entries. On a CPU with AVX2 one instruction steps all four rays (simd.h),
+  /// so their dependency chains overlap; elsewhere it runs cast2 twice.
+  void cast4(const Eigen::Vector3d (&dirs)[4], double max_range, int64_t* index, double* mu,
+             size_t (&count)[4]) const;
 
   /// Casts two rays at once, bit for bit as two cast() calls: while both are
   /// inside, one SSE2 instruction steps both, so the two dependency chains of
@@ -137,6 +149,9 @@ class RayCaster {
     w.t_enter = t_next;
     return true;
   }
+
+  void cast4_avx2(Walk (&w)[4], const bool (&alive)[4], double max_range, int64_t* index, double* mu,
+                  size_t (&count)[4]) const;
 
   // Emits cells from the current one on, starting at out[n]; returns the count.
   static size_t walk(Walk& w, double max_range, RayCell* out, size_t n) {

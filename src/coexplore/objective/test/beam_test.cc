@@ -10,6 +10,7 @@
 
 #include "coexplore/objective/beam.h"
 #include "coexplore/objective/fast_exp.h"
+#include "coexplore/objective/simd.h"
 
 namespace coexplore {
 namespace {
@@ -301,7 +302,8 @@ TEST(BeamCsqmi, Avx2AndSse2BandLoopsGiveTheSameBits) {
   // elsewhere; a study must not depend on which. Same lanes, same operations,
   // same order of sums: the values are equal bit for bit, on sparse and on
   // clustered beams of every length up to 80 cells.
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+  const bool default_avx2 = simd::set_avx2(true);
+  if (!simd::use_avx2()) GTEST_SKIP() << "no AVX2 build to compare (CPU or build without it)";
   std::mt19937_64 rng(43);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   CsqmiScratch s;
@@ -318,15 +320,15 @@ TEST(BeamCsqmi, Avx2AndSse2BandLoopsGiveTheSameBits) {
     }
     const double max_range = m + 0.3 * u(rng);
     for (double band : {3.0, 6.0}) {
-      const bool was = detail::set_band_avx2(true);
+      simd::set_avx2(true);
       const double avx2 = beam_csqmi(o, mu, max_range, 0.1, band, s);
-      detail::set_band_avx2(false);
+      simd::set_avx2(false);
       const double sse2 = beam_csqmi(o, mu, max_range, 0.1, band, s);
-      detail::set_band_avx2(was);
       EXPECT_EQ(std::bit_cast<uint64_t>(avx2), std::bit_cast<uint64_t>(sse2)) << r << " " << band;
       ++compared;
     }
   }
+  simd::set_avx2(default_avx2);
   EXPECT_EQ(compared, 800);
 }
 

@@ -8,6 +8,7 @@
 
 #include "coexplore/objective/evaluate.h"
 #include "coexplore/objective/objective.h"
+#include "coexplore/objective/simd.h"
 #include "coexplore/sensor/frames.h"
 
 namespace coexplore {
@@ -137,6 +138,51 @@ TEST(CastRay, PairedCastIsBitForBitTwoSingleCasts) {
       }
     }
   }
+}
+
+TEST(CastRay, FourLaneCastIsBitForBitFourSingleCasts) {
+  // cast4 steps four rays on AVX2 lanes (or runs cast2 twice): same cells and
+  // mu bits as cast() for each, when the four end at different steps and when
+  // some end inside the origin's cell; both builds.
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const bool default_avx2 = simd::use_avx2();
+  int checked = 0;
+  for (bool avx2 : {true, false}) {
+    simd::set_avx2(avx2);
+    for (const GridGeometry& g : {small_geometry(), GridGeometry::Planar({0, 0}, {4, 4}, 0.1)}) {
+      const size_t cap = RayCaster::max_ray_cells(g, 4.0);
+      std::vector<int64_t> index(4 * cap);
+      std::vector<double> mu(4 * cap);
+      std::vector<RayCell> ref(cap);
+      for (int k = 0; k < 300; ++k) {
+        Eigen::Vector3d o(g.min() + (g.max() - g.min()).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng))));
+        if (g.is_planar()) o.z() = 0.05;
+        Eigen::Vector3d d[4];
+        for (auto& dir : d) {
+          dir = Eigen::Vector3d(2 * u(rng) - 1, 2 * u(rng) - 1, g.is_planar() ? 0.0 : 2 * u(rng) - 1);
+          if (k % 7 == 0) dir.x() = 0.0;  // axis-parallel components
+          if (dir.norm() < 1e-3) dir = Eigen::Vector3d::UnitY();
+          dir.normalize();
+        }
+        const double range = k % 5 == 0 ? 0.01 * u(rng) : 0.05 + 3.9 * u(rng);
+        const RayCaster caster(g, o);
+        size_t count[4];
+        caster.cast4(d, range, index.data(), mu.data(), count);
+        for (size_t r = 0; r < 4; ++r) {
+          const size_t n = caster.cast(d[r], range, ref.data());
+          ASSERT_EQ(count[r], n) << k << " " << r;
+          for (size_t i = 0; i < n; ++i) {
+            EXPECT_EQ(index[4 * i + r], ref[i].index) << k << " " << r << " " << i;
+            EXPECT_EQ(mu[4 * i + r], ref[i].mu) << k << " " << r << " " << i;
+          }
+          ++checked;
+        }
+      }
+    }
+  }
+  simd::set_avx2(default_avx2);
+  EXPECT_EQ(checked, 2 * 2 * 300 * 4);
 }
 
 TEST(Objectives, KnownCellsScoreFarBelowUnknownCells) {

@@ -1,0 +1,53 @@
+#pragma once
+// Four-lane vectors of doubles and 64-bit integers (GCC vector extensions) for
+// the objectives' inner loops, and the run-time choice of their AVX2 builds.
+//
+// GCC lowers each vector operation lane by lane to what the target has: one
+// AVX2 instruction in a function marked [[gnu::target("avx2")]], scalar or
+// SSE2 code elsewhere. Lane-wise IEEE operations in a fixed order give the
+// same bits either way; the AVX2 target adds no fused multiply-add, so GCC
+// contracts nothing. Including this header silences -Wpsabi for the rest of
+// the file: it notes that 32-byte vectors are passed differently with AVX,
+// and these never cross a call that is not inlined.
+
+#include <cstdint>
+#include <cstring>
+
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace coexplore::simd {
+
+using f64x4 = double __attribute__((vector_size(32)));
+using i64x4 = int64_t __attribute__((vector_size(32)));
+
+/// Four doubles from p (no alignment needed).
+[[gnu::always_inline]] inline f64x4 load4(const double* p) {
+  f64x4 r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+
+/// Stores four lanes at p (no alignment needed).
+template <class V, class T>
+[[gnu::always_inline]] inline void store4(T* p, V v) {
+  static_assert(sizeof(V) == 4 * sizeof(T));
+  std::memcpy(p, &v, sizeof v);
+}
+
+/// True when this build dispatches to AVX2 code at run time (x86-64 built
+/// without -mavx2); elsewhere the vector code is built for the target itself.
+#if defined(__x86_64__) && !defined(__AVX2__)
+inline constexpr bool kDispatchAvx2 = true;
+#else
+inline constexpr bool kDispatchAvx2 = false;
+#endif
+
+/// Whether the AVX2 builds run: true on a CPU with AVX2 unless set_avx2(false).
+bool use_avx2();
+
+/// Test hook: enables (if the CPU has AVX2) or disables the AVX2 builds and
+/// returns the previous setting. Every caller gives the same bits either way,
+/// which the tests check. Not thread-safe.
+bool set_avx2(bool on);
+
+}  // namespace coexplore::simd
