@@ -21,6 +21,7 @@ if(COEXPLORE_BUILD_TESTS)
 endif()
 
 # Layers, in dependency order: each may use only the ones before it.
+add_subdirectory(src/coexplore/util)
 add_subdirectory(src/coexplore/sensor)
 add_subdirectory(src/coexplore/map)
 add_subdirectory(src/coexplore/io)

@@ -7,78 +7,11 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "coexplore/map/grid_walk.h"
 #include "coexplore/map/voxel_traversal.h"
 
 namespace coexplore {
 namespace {
-
-// traverse_segment specialised to a segment with both ends inside the grid:
-// the same arithmetic and tie-breaking (so the same cells in the same order),
-// but no clipping and no bounds checks, since every cell lies between the two
-// end cells. Each axis steps exactly |last - first| times. The visitor gets
-// the linear index, the cell's integer offset from `ref` and the fraction of
-// the segment at which the walk enters the cell.
-template <class F>
-inline void walk_inside(const GridGeometry& g, const Eigen::Vector3d& start, const Eigen::Vector3d& end,
-                        const CellIndex& ref, F&& f) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  const Eigen::Vector3d d = end - start;
-  const CellIndex c = g.cell_of(start);
-  const CellIndex last = g.cell_of(end);
-  const double res = g.resolution();
-  const auto strides = g.strides();
-  double t_max[3], t_delta[3];
-  int64_t idx_step[3];
-  int off[3], step[3], left[3];
-  int remaining = 0;
-  for (int a = 0; a < 3; ++a) {
-    off[a] = c[a] - ref[a];
-    left[a] = std::abs(last[a] - c[a]);
-    remaining += left[a];
-    if (d[a] > 0.0) {
-      step[a] = 1;
-      t_max[a] = (g.min()[a] + (c[a] + 1) * res - start[a]) / d[a];
-      t_delta[a] = res / d[a];
-    } else if (d[a] < 0.0) {
-      step[a] = -1;
-      t_max[a] = (g.min()[a] + c[a] * res - start[a]) / d[a];
-      t_delta[a] = -res / d[a];
-    } else {
-      step[a] = 0;
-      t_max[a] = kInf;
-      t_delta[a] = kInf;
-    }
-    if (left[a] == 0) t_max[a] = kInf;
-    idx_step[a] = step[a] * strides[a];
-  }
-  int64_t idx = g.linear(c);
-  f(idx, static_cast<const int*>(off), 0.0);
-  // Scalars, and the axis choice as conditional moves: the choice is
-  // unpredictable, so a branch per step costs more than computing all three.
-  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
-  const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
-  int lx = left[0], ly = left[1], lz = left[2];
-  for (; remaining > 0; --remaining) {
-    // The same choice as traverse_segment: (x < y) ? (x < z ? x : z) : (y < z ? y : z).
-    const bool xy = tx < ty;
-    const bool ax = xy & (tx < tz);
-    const bool ay = !xy & (ty < tz);
-    const bool az = !(ax | ay);
-    const double t_enter = ax ? tx : ay ? ty : tz;
-    if (t_enter == kInf) return;  // as traverse_segment (denormal directions only)
-    idx += ax ? idx_step[0] : ay ? idx_step[1] : idx_step[2];
-    off[0] += ax ? step[0] : 0;
-    off[1] += ay ? step[1] : 0;
-    off[2] += az ? step[2] : 0;
-    lx -= ax;
-    ly -= ay;
-    lz -= az;
-    tx = ax ? (lx == 0 ? kInf : tx + dx) : tx;
-    ty = ay ? (ly == 0 ? kInf : ty + dy) : ty;
-    tz = az ? (lz == 0 ? kInf : tz + dz) : tz;
-    f(idx, static_cast<const int*>(off), t_enter);
-  }
-}
 
 // The fraction of the segment start -> end (start inside the grid) at which it
 // leaves the grid box.
@@ -106,6 +39,10 @@ void ScanOptions::validate() const {
 }
 
 ScanIntegrator::ScanIntegrator(const GridGeometry& geometry) : mark_(geometry.num_cells(), 0) {
+  const size_t walk_cells = 4 * max_grid_walk_cells(geometry);  // four walks, interleaved
+  walk_idx_.resize(walk_cells);
+  walk_t_.resize(walk_cells);
+  walk_d2_.resize(walk_cells);
   // res * |offset| for every integer offset inside the grid, indexed by the
   // squared offset: the same double sqrt as computing it per cell.
   const Eigen::Vector3d n = geometry.dims().cast<double>();
@@ -187,9 +124,62 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
   };
   const float* table = dist_table_.data();
   float* distance = grid.distance_data_mut();
-  auto lower_at = [&](int64_t idx, int d2) {
-    const float dd = table[d2];
-    if (dd < distance[idx]) distance[idx] = dd;
+  auto lower_at = [table, distance](int64_t idx, int d2) {
+    float& d = distance[idx];
+    d = std::min(d, table[d2]);
+  };
+  // Walks with both ends inside the grid are queued and run four at a time
+  // (run_grid_walks4), then applied in ray order; a ray that needs the
+  // clipping walk flushes the queue first, so every miss lands in the same
+  // order as one ray after the other (the entropy sums see the same sequence).
+  enum class Use : uint8_t { kHitAndDistance, kHit, kClear };
+  struct Queued {
+    GridWalk walk;
+    Use use;
+    int64_t cell;  // the hit cell (kHitAndDistance) or the truncated end cell (kClear)
+    double t_hit;  // kHitAndDistance: the hit point's fraction of the walk
+  };
+  Queued queue[4];
+  size_t queued = 0;
+  int64_t* const w_idx = walk_idx_.data();
+  double* const w_t = walk_t_.data();
+  double* const w_d2 = walk_d2_.data();
+  auto apply = [&](const Queued& q, const int64_t* idx, const double* t, const double* d2, size_t n,
+                   size_t stride) {
+    if (q.use == Use::kHitAndDistance) {
+      // The cells before the hit cell are misses ("before" ends at the hit
+      // cell, or at the hit point's fraction should rounding step past it);
+      // every cell of the extended ray gets the distance.
+      for (size_t i = 0; i < n && idx[i * stride] != q.cell && t[i * stride] < q.t_hit; ++i) {
+        miss(idx[i * stride]);
+      }
+      for (size_t i = 0; i < n; ++i) lower_at(idx[i * stride], static_cast<int>(d2[i * stride]));
+    } else if (q.use == Use::kHit) {
+      // The hit cell carries this scan's hit mark: the miss test skips it.
+      for (size_t i = 0; i < n; ++i) miss(idx[i * stride]);
+    } else {
+      for (size_t i = 0; i < n; ++i) {
+        if (idx[i * stride] != q.cell) miss(idx[i * stride]);
+      }
+    }
+  };
+  auto flush = [&] {
+    if (queued == 4) {
+      const GridWalk* const w[4] = {&queue[0].walk, &queue[1].walk, &queue[2].walk, &queue[3].walk};
+      size_t count[4];
+      run_grid_walks4(w, w_idx, w_t, dist ? w_d2 : nullptr, count);
+      for (size_t k = 0; k < 4; ++k) apply(queue[k], w_idx + k, w_t + k, w_d2 + k, count[k], 4);
+    } else {
+      for (size_t k = 0; k < queued; ++k) {
+        const size_t n = run_grid_walk(queue[k].walk, w_idx, w_t, dist ? w_d2 : nullptr, 1);
+        apply(queue[k], w_idx, w_t, w_d2, n, 1);
+      }
+    }
+    queued = 0;
+  };
+  auto enqueue = [&](const Queued& q) {
+    queue[queued++] = q;
+    if (queued == 4) flush();
   };
   const bool origin_inside = g.contains(origin);
   for (size_t k = 0; k < points.size(); ++k) {
@@ -201,18 +191,11 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
     if (hit >= 0 && dist && range > 0.0) {
       // One walk from the origin to d_max behind the hit (eq. 1's extended
       // ray): the cells before the hit cell are misses, every cell gets the
-      // distance. "Before" ends at the hit cell, or at the hit point's
-      // fraction of the segment should rounding step past that cell.
+      // distance.
       const CellIndex hc = g.cell_of(p);
       const double k = options.distance_max / range;
       const Eigen::Vector3d end = p + ray * k;
       double t_hit = 1.0 / (1.0 + k);
-      bool before = true;
-      auto visit = [&](int64_t idx, int d2, double t_enter) {
-        if (before && (idx == hit || t_enter >= t_hit)) before = false;
-        if (before) miss(idx);
-        lower_at(idx, d2);
-      };
       // An extension leaving the grid is cut just before the border, so the
       // fast walk serves it too (t rescaled to the cut segment).
       double cut = 1.0;
@@ -223,20 +206,23 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
       }
       if (origin_inside && cut > 0.0) {
         const Eigen::Vector3d stop = cut == 1.0 ? end : Eigen::Vector3d(origin + (end - origin) * cut);
-        walk_inside(g, origin, stop, hc, [&](int64_t idx, const int* o, double t) {
-          visit(idx, o[0] * o[0] + o[1] * o[1] + o[2] * o[2], t);
-        });
+        enqueue({make_grid_walk(g, origin, stop, hc), Use::kHitAndDistance, hit, t_hit});
       } else {
+        flush();
+        bool before = true;
         traverse_segment(g, origin, end, [&](const CellIndex& c, int64_t idx, double t, double) {
-          visit(idx, static_cast<int>((c - hc).squaredNorm()), t);
+          if (before && (idx == hit || t >= t_hit)) before = false;
+          if (before) miss(idx);
+          lower_at(idx, static_cast<int>((c - hc).squaredNorm()));
           return true;
         });
       }
     } else if (hit >= 0) {
       if (dist) lower_at(hit, 0);  // a zero-length ray: its cell is the hit
       if (origin_inside) {
-        walk_inside(g, origin, p, CellIndex::Zero(), [&](int64_t idx, const int*, double) { miss(idx); });
+        enqueue({make_grid_walk(g, origin, p, CellIndex::Zero()), Use::kHit, hit, 0.0});
       } else {
+        flush();
         traverse_segment(g, origin, p, [&](const CellIndex&, int64_t idx, double, double) {
           miss(idx);
           return true;
@@ -249,10 +235,9 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
       const bool end_inside = g.contains(end);
       const int64_t end_idx = end_inside ? g.linear(g.cell_of(end)) : -1;
       if (origin_inside && end_inside) {
-        walk_inside(g, origin, end, CellIndex::Zero(), [&](int64_t idx, const int*, double) {
-          if (idx != end_idx) miss(idx);
-        });
+        enqueue({make_grid_walk(g, origin, end, CellIndex::Zero()), Use::kClear, end_idx, 0.0});
       } else {
+        flush();
         traverse_segment(g, origin, end, [&](const CellIndex&, int64_t idx, double, double) {
           if (idx != end_idx) miss(idx);
           return true;
@@ -260,6 +245,7 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
       }
     }
   }
+  flush();
   report.cells_missed = missed;
   return report;
 }

@@ -55,6 +55,10 @@ class ScanIntegrator {
   std::vector<uint32_t> mark_;  // (scan id << 1) | is_hit for cells touched this scan
   std::vector<int64_t> hit_cell_;
   std::vector<float> dist_table_;  // res * sqrt(k) for squared integer offsets k
+  // Four walks' cells, interleaved (run_grid_walks4): index, entry fraction, squared offset.
+  std::vector<int64_t> walk_idx_;
+  std::vector<double> walk_t_;
+  std::vector<double> walk_d2_;
   uint32_t scan_ = 0;
 };
 

@@ -1,6 +1,6 @@
 #include "coexplore/objective/rays.h"
 
-#include "coexplore/objective/simd.h"
+#include "coexplore/util/simd.h"
 
 #include <fmt/format.h>
 

@@ -1,5 +1,6 @@
 // The per-scan rules, no-return handling and the distance update of eq. 1.
 #include "coexplore/map/scan_integrator.h"
+#include "coexplore/util/simd.h"
 
 #include <gtest/gtest.h>
 
@@ -269,6 +270,40 @@ TEST(ScanIntegrator, ExtensionsLeavingTheGridMatchTheReference) {
     ASSERT_EQ(grid.log_odds(i), ref.log_odds(i)) << i;
     ASSERT_EQ(grid.distance(i), ref.distance(i)) << i;
   }
+}
+
+// Walks run four at a time on AVX2 lanes where the CPU has them; the map must
+// not depend on it. With and without the lanes every array is the same, and so
+// are the entropy sums, whose value depends on the order of the updates.
+TEST(ScanIntegrator, FourLaneWalksGiveTheSameMapAsOneRayAtATime) {
+  const GridGeometry g({-6, -6, -2}, {6, 6, 3}, 0.3);
+  const DepthCamera cam = DepthCamera::D455(4.0, 8);
+  const bool default_avx2 = simd::use_avx2();
+  OccupancyGrid lanes(g), single(g);
+  ScanIntegrator integ_lanes(g), integ_single(g);
+  ScanOptions opt;
+  opt.max_range = 4.0;
+  opt.distance_max = 4.0;
+  for (uint64_t s = 0; s < 6; ++s) {
+    const Eigen::Vector3d pos(0.3 * s - 0.7, 0.2 * s - 0.4, 0.1 * s);
+    const testing::Scene scene = testing::random_scene(500 + s, {0, 0, 0});
+    const auto pts = testing::render_points(cam, camera_pose_from_yaw(pos, 0.9 * s), scene, 600 + s);
+    opt.update_distance = s % 3 != 2;
+    simd::set_avx2(true);
+    const ScanReport a = integ_lanes.integrate(lanes, pos, pts, opt);
+    simd::set_avx2(false);
+    const ScanReport b = integ_single.integrate(single, pos, pts, opt);
+    EXPECT_EQ(a.cells_missed, b.cells_missed);
+    EXPECT_EQ(a.cells_hit, b.cells_hit);
+  }
+  simd::set_avx2(default_avx2);
+  for (int64_t i = 0; i < g.num_cells(); ++i) {
+    ASSERT_EQ(lanes.log_odds(i), single.log_odds(i)) << i;
+    ASSERT_EQ(lanes.observed(i), single.observed(i)) << i;
+    ASSERT_EQ(lanes.distance(i), single.distance(i)) << i;
+  }
+  EXPECT_EQ(lanes.map_entropy_bits(), single.map_entropy_bits());
+  EXPECT_GT(lanes.counts().free, 2000);
 }
 
 TEST(ScanIntegrator, BadArgumentsThrow) {

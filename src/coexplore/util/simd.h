@@ -1,6 +1,7 @@
 #pragma once
 // Four-lane vectors of doubles and 64-bit integers (GCC vector extensions) for
-// the objectives' inner loops, and the run-time choice of their AVX2 builds.
+// the inner loops of ray walks and objectives, and the run-time choice of their
+// AVX2 builds.
 //
 // GCC lowers each vector operation lane by lane to what the target has: one
 // AVX2 instruction in a function marked [[gnu::target("avx2")]], scalar or

@@ -1,4 +1,4 @@
-#include "coexplore/objective/simd.h"
+#include "coexplore/util/simd.h"
 
 namespace coexplore::simd {
 namespace {
