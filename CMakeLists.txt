@@ -33,3 +33,10 @@ add_subdirectory(src/coexplore/cli)
 if(COEXPLORE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The figure scripts' own tests (Debian's python3-matplotlib, /usr/bin/python3).
+if(COEXPLORE_BUILD_TESTS)
+  add_test(NAME python_hardware_comparison
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/test_hardware_comparison.py)
+  set_tests_properties(python_hardware_comparison PROPERTIES LABELS python)
+endif()

@@ -1,10 +1,12 @@
 # The paper's hardware setting (Table I) in simulation: the 4 x 5 x 2 m arena
-# with an obstacle in front of the human, one run per objective, 120 s.
+# with an obstacle in front of the human, 120 s. The paper flew one run per
+# objective; 10 seeds give a mean to set beside its curves
+# (hardware_comparison.md, python/hardware_comparison.py).
 preset: paper_hw
 study:
   environments: [arena]
   objectives: [csqmi, roi_csqmi, oavi]
-  seeds: 1
+  seeds: 10
   duration_s: 120
 trial:
   resolution: 0.2

@@ -6,6 +6,9 @@
   fig_trajectories.png   top-down trajectories of one seed per environment at
                          several times, with the human's FoV (figure 7)
   fig_planning_time.png  planning time per objective (Table II)
+  fig_hardware_overlay.png, hardware_comparison.md
+                         for a study with the arena: the paper's hardware runs
+                         beside it (hardware_comparison.py)
 Reads curves.csv, trials.csv, summary.json and trials/*/*/seed_*/timeseries.csv.
 """
 import csv
@@ -145,6 +148,12 @@ def main():
     entropy_figures(study, curves)
     trajectory_figure(study, curves)
     planning_figure(study)
+    if any(env == "arena" for env, _ in curves):
+        # The paper's hardware runs beside the simulated arena (section IV-B).
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import hardware_comparison
+
+        hardware_comparison.write(study)
 
 
 if __name__ == "__main__":

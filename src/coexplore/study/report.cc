@@ -1,5 +1,6 @@
 #include "coexplore/study/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <map>
@@ -258,6 +259,13 @@ void write_report(const std::filesystem::path& dir, const StudyPlan& plan, const
     md += fmt::format("| {} | {:.2f} ± {:.2f} | {} |\n", o, m.mean, m.std, paper.count(o) ? paper.at(o) : "");
   }
   md += "\n## Trajectories (the paper's figure 7)\n\n![trajectories](fig_trajectories.png)\n";
+  if (std::find(plan.environments.begin(), plan.environments.end(), "arena") != plan.environments.end()) {
+    // python/hardware_comparison.py (run with the figures) measures the paper's
+    // hardware claims on its plotted curves and on this study's arena.
+    md += "\n## The paper's hardware experiment (section IV-B)\n\nThe arena trials beside the paper's "
+          "hardware curves, claim by claim: [hardware_comparison.md](hardware_comparison.md).\n\n"
+          "![hardware](fig_hardware_overlay.png)\n";
+  }
   write_file_atomic(dir / "report.md", md);
 }
 

@@ -25,6 +25,7 @@ TEST(StudyConfigTest, ShippedConfigsLoad) {
   const StudyConfig hw = load_study_config(root / "configs/paper_hw.yaml");
   EXPECT_EQ(hw.plan.environments, std::vector<std::string>{"arena"});
   EXPECT_EQ(hw.plan.duration_s, 120.0);
+  EXPECT_EQ(hw.plan.seeds, 10);
   EXPECT_DOUBLE_EQ(hw.trial.robot.camera.max_range(), 2.0);
   EXPECT_DOUBLE_EQ(hw.trial.human.fov_fraction, 0.3);
   EXPECT_EQ(hw.trial.planner.primitives.yaw_rates.size() * hw.trial.planner.primitives.vertical_speeds.size(), 15u);

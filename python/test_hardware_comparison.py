@@ -1,0 +1,68 @@
+#!/usr/bin/python3
+"""Tests of hardware_comparison.py on synthetic arena curves whose verdicts are known."""
+import csv
+import os
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hardware_comparison as hc  # noqa: E402
+
+
+def write_curves(folder, roi, mp):
+    """curves.csv of an arena study from {objective: f(t)} for ROI and map entropy."""
+    with open(os.path.join(folder, "curves.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["env", "objective", "t", "roi_mean", "roi_std", "map_mean", "map_std"])
+        for o in hc.OBJECTIVES:
+            for t in range(121):
+                w.writerow(["arena", o, t, roi[o](t), 0, mp[o](t), 0])
+
+
+def ramp(h0, h1, t1):
+    """h0 falling linearly to h1 at t1, flat after."""
+    return lambda t: h0 + (h1 - h0) * min(t, t1) / t1
+
+
+class HardwareComparisonTest(unittest.TestCase):
+    def verdicts(self, roi, mp):
+        with tempfile.TemporaryDirectory() as d:
+            write_curves(d, roi, mp)
+            self.assertTrue(hc.write(d))
+            self.assertTrue(os.path.exists(os.path.join(d, "fig_hardware_overlay.png")))
+            text = open(os.path.join(d, "hardware_comparison.md")).read()
+        rows = [line for line in text.splitlines() if line.startswith("| ") and "---" not in line][1:]
+        return [row.split(" | ")[3] for row in rows]
+
+    def test_curves_shaped_like_the_claims_reproduce_them(self):
+        # ROI reductions at 20 s: ROI-CSQMI 60%, OAVI 40% (1.5x), CSQMI 25% (2.4x);
+        # map reductions at 99 s: CSQMI 60%, OAVI 52.5% = 1.75 x ROI-CSQMI's 30%,
+        # which is flat after 50 s.
+        roi = {"roi_csqmi": ramp(1000, 400, 12), "oavi": ramp(1000, 400, 30), "csqmi": ramp(1000, 400, 48)}
+        mp = {"csqmi": ramp(1000, 400, 99), "oavi": ramp(1000, 475, 99), "roi_csqmi": ramp(1000, 700, 40)}
+        self.assertEqual(self.verdicts(roi, mp), ["**reproduced**"] * 4)
+
+    def test_reversed_curves_do_not_reproduce_them(self):
+        roi = {"roi_csqmi": ramp(1000, 400, 48), "oavi": ramp(1000, 400, 30), "csqmi": ramp(1000, 400, 12)}
+        mp = {"csqmi": ramp(1000, 700, 40), "oavi": ramp(1000, 900, 99), "roi_csqmi": ramp(1000, 400, 99)}
+        self.assertEqual(self.verdicts(roi, mp), ["not reproduced"] * 4)
+
+    def test_the_papers_own_curves_give_the_documented_measures(self):
+        roi = hc.read_paper("hardware_roi_entropy.csv")
+        mp = hc.read_paper("hardware_map_entropy.csv")
+        m = hc.claims(roi, mp)
+        self.assertAlmostEqual(m["roi"]["roi_csqmi"] / m["roi"]["oavi"], 2.70, delta=0.01)
+        self.assertAlmostEqual(m["roi"]["roi_csqmi"] / m["roi"]["csqmi"], 3.33, delta=0.01)
+        self.assertAlmostEqual(m["map"]["oavi"] / m["map"]["roi_csqmi"] - 1.0, 0.88, delta=0.01)
+
+    def test_a_study_without_every_objective_is_skipped(self):
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, "curves.csv"), "w") as f:
+                f.write("env,objective,t,roi_mean,roi_std,map_mean,map_std\narena,csqmi,0,1,0,1,0\n")
+            self.assertFalse(hc.write(d))
+            self.assertFalse(os.path.exists(os.path.join(d, "hardware_comparison.md")))
+
+
+if __name__ == "__main__":
+    unittest.main()
