@@ -4,7 +4,9 @@ function(coexplore_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
   add_library(coexplore_${name} STATIC ${L_SOURCES})
   target_include_directories(coexplore_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
-  target_compile_options(coexplore_${name} PRIVATE -Wall -Wextra)
+  # No fused multiply-add contraction: results must not depend on -march or on
+  # the CPU (util/simd.h; GCC contracts by default wherever FMA is available).
+  target_compile_options(coexplore_${name} PRIVATE -Wall -Wextra -ffp-contract=off)
   target_link_libraries(coexplore_${name} PUBLIC ${L_DEPS})
 endfunction()
 

@@ -13,6 +13,8 @@ Run as hardware_comparison.py STUDY_DIR (a study with the "arena" environment,
 e.g. configs/paper_hw.yaml); study_figures.py calls it for such a study.
 """
 import csv
+import json
+import math
 import os
 import sys
 
@@ -34,7 +36,7 @@ ROI_TIME_S = 20.0
 
 
 def read_paper(name):
-    """{objective: [(t, H)]} from a data/paper CSV (blank field: no point)."""
+    """{objective: [(t, H, 0)]} from a data/paper CSV (blank field: no point; one run, so no error)."""
     with open(os.path.join(PAPER_DIR, name)) as f:
         rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
     header = rows[0]
@@ -42,92 +44,150 @@ def read_paper(name):
     for r in rows[1:]:
         for h, v in zip(header[1:], r[1:]):
             if v:
-                out[h].append((float(r[0]), float(v)))
+                out[h].append((float(r[0]), float(v), 0.0))
     return out
 
 
+def seeds_per_objective(study, env):
+    """{objective: trials} from summary.json (1 each if it is missing)."""
+    path = os.path.join(study, "summary.json")
+    if not os.path.exists(path):
+        return {}
+    with open(path) as f:
+        groups = json.load(f).get("groups", [])
+    return {g["objective"]: g["trials"] for g in groups if g.get("env", g.get("environment")) == env}
+
+
 def read_ours(study, env="arena"):
-    """({objective: [(t, ROI H)]}, {objective: [(t, map H)]}), means over seeds."""
+    """({objective: [(t, ROI H, its standard error)]}, the same for map H): means over seeds."""
+    n = seeds_per_objective(study, env)
     roi, mp = {}, {}
     with open(os.path.join(study, "curves.csv")) as f:
         for row in csv.DictReader(f):
             if row["env"] != env:
                 continue
-            t = float(row["t"])
-            roi.setdefault(row["objective"], []).append((t, float(row["roi_mean"])))
-            mp.setdefault(row["objective"], []).append((t, float(row["map_mean"])))
+            o, t = row["objective"], float(row["t"])
+            root_n = math.sqrt(max(1, n.get(o, 1)))
+            roi.setdefault(o, []).append((t, float(row["roi_mean"]), float(row["roi_std"]) / root_n))
+            mp.setdefault(o, []).append((t, float(row["map_mean"]), float(row["map_std"]) / root_n))
     return roi, mp
 
 
 def at(series, t):
-    """The last value at or before t."""
-    value = series[0][1]
-    for tt, h in series:
-        if tt > t:
+    """(H, standard error) of the last point at or before t."""
+    value = series[0][1:]
+    for point in series:
+        if point[0] > t:
             break
-        value = h
+        value = point[1:]
     return value
 
 
 def reduction(series, t):
-    """(H(0) - H(t)) / H(0)."""
-    return (series[0][1] - at(series, t)) / series[0][1]
+    """(H(0) - H(t)) / H(0) and its standard error (H(0), the human's scan, is the same for every seed)."""
+    h0 = series[0][1]
+    h, se = at(series, t)
+    return (h0 - h) / h0, se / h0
+
+
+def reduction_between(series, t0, t1):
+    """(H(t0) - H(t1)) / H(0) and a standard error that ignores the correlation of the two times."""
+    h0 = series[0][1]
+    (a, sa), (b, sb) = at(series, t0), at(series, t1)
+    return (a - b) / h0, math.hypot(sa, sb) / h0
 
 
 def claims(roi, mp):
-    """The measures behind the claims for one data set: relative map reduction
-    at the window's end, relative ROI reduction at ROI_TIME_S, relative map
-    reduction after 50 s."""
-    out = {}
-    red = {o: reduction(mp[o], WINDOW_S) for o in OBJECTIVES}
-    out["map"] = red
-    out["roi"] = {o: reduction(roi[o], ROI_TIME_S) for o in OBJECTIVES}
-    out["after50"] = {o: (at(mp[o], 50.0) - at(mp[o], WINDOW_S)) / mp[o][0][1] for o in OBJECTIVES}
-    return out
+    """The measures behind the claims for one data set, each (value, standard
+    error): relative map reduction at the window's end, relative ROI
+    reductions at 15, ROI_TIME_S and 25 s, relative map reduction after 50 s."""
+    return {
+        "map": {o: reduction(mp[o], WINDOW_S) for o in OBJECTIVES},
+        "roi": {o: reduction(roi[o], ROI_TIME_S) for o in OBJECTIVES},
+        "roi15": {o: reduction(roi[o], 15.0) for o in OBJECTIVES},
+        "roi25": {o: reduction(roi[o], 25.0) for o in OBJECTIVES},
+        "after50": {o: reduction_between(mp[o], 50.0, WINDOW_S) for o in OBJECTIVES},
+    }
+
+
+def apart(a, b):
+    """a is larger than b by more than two standard errors of the difference."""
+    return a[0] - b[0] > 2.0 * math.hypot(a[1], b[1])
+
+
+def ranking(measure, which, larger=True):
+    """'yes' if `which` is the largest (smallest) by more than two standard
+    errors, 'no' if another is so, 'tie' otherwise."""
+    sign = 1.0 if larger else -1.0
+    flip = {o: (sign * v, se) for o, (v, se) in measure.items()}
+    others = [o for o in flip if o != which]
+    if all(apart(flip[which], flip[o]) for o in others):
+        return "yes"
+    if any(apart(flip[o], flip[which]) for o in others):
+        return "no"
+    return "tie"
+
+
+TIE = "not distinguishable (within two standard errors)"
+
+
+def percent(m, o):
+    v, se = m[o]
+    return f"{LABELS[o]} {100 * v:.1f}%" + (f" ± {100 * se:.1f}" if se > 0 else "")
 
 
 def verdicts(paper, ours):
+    """[(claim, paper's measure, ours, verdict, rule)]."""
     rows = []
     # 1. CSQMI reduces the total map entropy fastest.
     def map_text(d):
-        return ", ".join(f"{LABELS[o]} {100 * d['map'][o]:.0f}%" for o in OBJECTIVES)
-    best = max(OBJECTIVES, key=lambda o: ours["map"][o])
+        return ", ".join(percent(d["map"], o) for o in OBJECTIVES)
+    rank = ranking(ours["map"], "csqmi")
     rows.append(("CSQMI reduces the total uncertainty fastest", map_text(paper), map_text(ours),
-                 "**reproduced**" if best == "csqmi" else "not reproduced",
-                 f"map entropy reduction at {WINDOW_S:.0f} s relative to H(0): CSQMI largest"))
+                 {"yes": "**reproduced**", "no": "not reproduced", "tie": TIE}[rank],
+                 f"map entropy reduction at {WINDOW_S:.0f} s relative to H(0): CSQMI largest by more than two "
+                 "standard errors of ours (± one standard error over seeds shown)"))
     # 2. ROI-CSQMI explores the ROI 2x as fast as OAVI and 4x as fast as CSQMI.
     def roi_text(d):
         r = d["roi"]
         tail = ""
-        if r["oavi"] > 0 and r["csqmi"] > 0:
-            tail = f" (ROI-CSQMI {r['roi_csqmi'] / r['oavi']:.1f}x OAVI's, {r['roi_csqmi'] / r['csqmi']:.1f}x CSQMI's)"
-        return ", ".join(f"{LABELS[o]} {100 * r[o]:.0f}%" for o in OBJECTIVES) + tail
+        if r["oavi"][0] > 0 and r["csqmi"][0] > 0:
+            tail = (f" (ROI-CSQMI {r['roi_csqmi'][0] / r['oavi'][0]:.1f}x OAVI's, "
+                    f"{r['roi_csqmi'][0] / r['csqmi'][0]:.1f}x CSQMI's)")
+        other = "; at 15 s / 25 s: " + ", ".join(
+            f"{LABELS[o]} {100 * d['roi15'][o][0]:.0f} / {100 * d['roi25'][o][0]:.0f}%" for o in OBJECTIVES)
+        return ", ".join(percent(r, o) for o in OBJECTIVES) + tail + other
     r = ours["roi"]
-    largest = all(r["roi_csqmi"] > r[o] for o in ("csqmi", "oavi"))
-    size = largest and r["oavi"] > 0 and r["csqmi"] > 0 and 1.0 <= r["roi_csqmi"] / r["oavi"] <= 4.0 and \
-        2.0 <= r["roi_csqmi"] / r["csqmi"] <= 8.0
+    rank = ranking(r, "roi_csqmi")
+    size = rank == "yes" and r["oavi"][0] > 0 and r["csqmi"][0] > 0 and \
+        1.5 <= r["roi_csqmi"][0] / r["oavi"][0] <= 3.0 and 2.5 <= r["roi_csqmi"][0] / r["csqmi"][0] <= 7.0
+    verdict = "**reproduced**" if size else {"yes": "**direction reproduced, size not**", "no": "not reproduced",
+                                             "tie": TIE}[rank]
     rows.append(("ROI-CSQMI explores the ROI twice as fast as OAVI and 4x as fast as CSQMI",
-                 roi_text(paper), roi_text(ours),
-                 "**reproduced**" if size else "**direction reproduced, size not**" if largest else "not reproduced",
-                 f"ROI entropy reduction at {ROI_TIME_S:.0f} s relative to H(0); reproduced if ROI-CSQMI's is largest "
-                 "and 1-4x OAVI's, 2-8x CSQMI's (half to twice the stated 2x and 4x), direction if largest"))
+                 roi_text(paper), roi_text(ours), verdict,
+                 f"ROI entropy reduction at {ROI_TIME_S:.0f} s relative to H(0); direction if ROI-CSQMI's is largest "
+                 "by more than two standard errors, reproduced if also 1.5-3x OAVI's and 2.5-7x CSQMI's (half to "
+                 "twice the stated excess of 100% and 300%)"))
     # 3. OAVI reduces the map entropy 75% more than ROI-CSQMI.
     def plus(d):
-        return d["map"]["oavi"] / d["map"]["roi_csqmi"] - 1.0 if d["map"]["roi_csqmi"] > 0 else float("inf")
+        return d["map"]["oavi"][0] / d["map"]["roi_csqmi"][0] - 1.0 if d["map"]["roi_csqmi"][0] > 0 else float("inf")
     p = plus(ours)
+    more = apart(ours["map"]["oavi"], ours["map"]["roi_csqmi"])
+    less = apart(ours["map"]["roi_csqmi"], ours["map"]["oavi"])
+    verdict = ("**reproduced**" if more and 0.375 <= p <= 1.5 else "**direction reproduced, size not**" if more
+               else "not reproduced" if less else TIE)
     rows.append(("OAVI reduces the map entropy 75% more than ROI-CSQMI",
-                 f"+{100 * plus(paper):.0f}% (text: +75%)", f"{100 * p:+.0f}%",
-                 "**reproduced**" if 0.375 <= p <= 1.5 else "**direction reproduced, size not**" if p > 0
-                 else "not reproduced",
-                 f"reduction OAVI / reduction ROI-CSQMI - 1 at {WINDOW_S:.0f} s; reproduced if in "
-                 "[+37%, +150%] (half to twice 75%), direction if > 0"))
+                 f"+{100 * plus(paper):.0f}% (text: +75%)", f"{100 * p:+.0f}%", verdict,
+                 f"reduction OAVI / reduction ROI-CSQMI - 1 at {WINDOW_S:.0f} s; direction if OAVI's reduction is "
+                 "larger by more than two standard errors, reproduced if also in [+37%, +150%] (half to twice 75%)"))
     # 4. ROI-CSQMI stops exploring once it reaches the ROI (the plateau after 50 s).
     def after_text(d):
-        return ", ".join(f"{LABELS[o]} {100 * d['after50'][o]:.1f}%" for o in OBJECTIVES)
-    least = min(OBJECTIVES, key=lambda o: ours["after50"][o])
+        return ", ".join(percent(d["after50"], o) for o in OBJECTIVES)
+    rank = ranking(ours["after50"], "roi_csqmi", larger=False)
     rows.append(("ROI-CSQMI plateaus: no actions outside the ROI once it is reached", after_text(paper),
-                 after_text(ours), "**reproduced**" if least == "roi_csqmi" else "not reproduced",
-                 f"map entropy reduced between 50 s and {WINDOW_S:.0f} s, relative to H(0): ROI-CSQMI smallest"))
+                 after_text(ours), {"yes": "**reproduced**", "no": "not reproduced", "tie": TIE}[rank],
+                 f"map entropy reduced between 50 s and {WINDOW_S:.0f} s, relative to H(0): ROI-CSQMI's smallest by "
+                 "more than two standard errors (ranks only: an arena seen in full by 50 s leaves all three flat)"))
     return rows
 
 
@@ -137,7 +197,7 @@ def overlay_figure(study, paper_roi, paper_map, roi, mp):
         for o in OBJECTIVES:
             for series, style, who in ((paper[o], "--", "paper (hardware)"), (ours[o], "-", "ours (simulated arena)")):
                 h0 = series[0][1]
-                ax.plot([t for t, _ in series], [h / h0 for _, h in series], style, color=COLORS[o], lw=2,
+                ax.plot([p[0] for p in series], [p[1] / h0 for p in series], style, color=COLORS[o], lw=2,
                         label=f"{LABELS[o]}, {who}")
         ax.set_xlabel("time (s)")
         ax.set_ylabel(f"{name} entropy / its value at t = 0")
@@ -158,13 +218,20 @@ def write(study):
         print(f"hardware_comparison.py: {study}/curves.csv has no arena curves for {', '.join(missing)}; "
               "skipped", file=sys.stderr)
         return False
+    short = [o for o in OBJECTIVES if roi[o][-1][0] < WINDOW_S]
+    if short:
+        print(f"hardware_comparison.py: the arena curves of {', '.join(short)} end before {WINDOW_S:.0f} s; "
+              "skipped", file=sys.stderr)
+        return False
     paper_roi, paper_map = read_paper("hardware_roi_entropy.csv"), read_paper("hardware_map_entropy.csv")
     overlay_figure(study, paper_roi, paper_map, roi, mp)
     rows = verdicts(claims(paper_roi, paper_map), claims(roi, mp))
     lines = ["# The paper's hardware experiment beside the simulated arena", "",
              "The paper's values are measured on its plotted hardware curves (`data/paper/`, one run per "
-             "objective); ours on the mean curves of this study's arena trials. Entropies are taken relative "
-             f"to their value at t = 0 and compared over the paper's {WINDOW_S:.0f} s window.", "",
+             "objective); ours on the mean curves of this study's arena trials, ± one standard error over "
+             "seeds. Entropies are taken relative to their value at t = 0 and compared over the paper's "
+             f"{WINDOW_S:.0f} s window. An order between objectives counts only when it exceeds two standard "
+             "errors of the difference.", "",
              "![overlay](fig_hardware_overlay.png)", "",
              "| claim | paper (its plotted data) | ours | verdict | rule |", "|---|---|---|---|---|"]
     lines += [f"| {c} | {p} | {o} | {v} | {r} |" for c, p, o, v, r in rows]

@@ -38,7 +38,8 @@ void ScanOptions::validate() const {
   }
 }
 
-ScanIntegrator::ScanIntegrator(const GridGeometry& geometry) : mark_(geometry.num_cells(), 0) {
+ScanIntegrator::ScanIntegrator(const GridGeometry& geometry)
+    : mark_(geometry.num_cells(), 0), dims_(geometry.dims()) {
   const size_t walk_cells = 4 * max_grid_walk_cells(geometry);  // four walks, interleaved
   walk_idx_.resize(walk_cells);
   walk_t_.resize(walk_cells);
@@ -65,9 +66,11 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
                                      std::span<const Eigen::Vector3f> points,
                                      const ScanOptions& options) {
   const GridGeometry& g = grid.geometry();
-  if (static_cast<int64_t>(mark_.size()) != g.num_cells()) {
-    throw std::invalid_argument(fmt::format("ScanIntegrator built for {} cells used with a grid of {}",
-                                            mark_.size(), g.num_cells()));
+  // The walk buffers and the distance table are sized by the grid's shape, not only its cell count.
+  if (g.dims() != dims_) {
+    throw std::invalid_argument(fmt::format("ScanIntegrator built for a {} x {} x {} grid used with a {} x {} x {} grid",
+                                            dims_.x(), dims_.y(), dims_.z(), g.dims().x(), g.dims().y(),
+                                            g.dims().z()));
   }
   if (!origin.allFinite()) {
     throw std::invalid_argument(fmt::format("scan origin is not finite, got ({}, {}, {})", origin.x(),

@@ -53,6 +53,7 @@ class ScanIntegrator {
  private:
   bool begin_scan();
   std::vector<uint32_t> mark_;  // (scan id << 1) | is_hit for cells touched this scan
+  CellIndex dims_;              // the grid shape everything below is sized for
   std::vector<int64_t> hit_cell_;
   std::vector<float> dist_table_;  // res * sqrt(k) for squared integer offsets k
   // Four walks' cells, interleaved (run_grid_walks4): index, entry fraction, squared offset.

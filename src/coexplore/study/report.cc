@@ -263,7 +263,8 @@ void write_report(const std::filesystem::path& dir, const StudyPlan& plan, const
     // python/hardware_comparison.py (run with the figures) measures the paper's
     // hardware claims on its plotted curves and on this study's arena.
     md += "\n## The paper's hardware experiment (section IV-B)\n\nThe arena trials beside the paper's "
-          "hardware curves, claim by claim: [hardware_comparison.md](hardware_comparison.md).\n\n"
+          "hardware curves, claim by claim: [hardware_comparison.md](hardware_comparison.md), written with the "
+          "figures by python/hardware_comparison.py once every objective has run the paper's 99 s.\n\n"
           "![hardware](fig_hardware_overlay.png)\n";
   }
   write_file_atomic(dir / "report.md", md);

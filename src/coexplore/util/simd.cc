@@ -5,6 +5,7 @@ namespace {
 
 bool cpu_has_avx2() {
 #if defined(__x86_64__)
+  __builtin_cpu_init();  // this runs during static initialisation, possibly before libgcc's own
   return __builtin_cpu_supports("avx2");
 #else
   return false;

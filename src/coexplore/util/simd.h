@@ -6,8 +6,9 @@
 // GCC lowers each vector operation lane by lane to what the target has: one
 // AVX2 instruction in a function marked [[gnu::target("avx2")]], scalar or
 // SSE2 code elsewhere. Lane-wise IEEE operations in a fixed order give the
-// same bits either way; the AVX2 target adds no fused multiply-add, so GCC
-// contracts nothing. Including this header silences -Wpsabi for the rest of
+// same bits either way; the AVX2 target adds no fused multiply-add, and the
+// layers build with -ffp-contract=off (cmake/Layer.cmake), so GCC contracts
+// nothing even under -march=native. Including this header silences -Wpsabi for the rest of
 // the file: it notes that 32-byte vectors are passed differently with AVX,
 // and these never cross a call that is not inlined.
 

@@ -278,7 +278,8 @@ TEST(ScanIntegrator, ExtensionsLeavingTheGridMatchTheReference) {
 TEST(ScanIntegrator, FourLaneWalksGiveTheSameMapAsOneRayAtATime) {
   const GridGeometry g({-6, -6, -2}, {6, 6, 3}, 0.3);
   const DepthCamera cam = DepthCamera::D455(4.0, 8);
-  const bool default_avx2 = simd::use_avx2();
+  const bool default_avx2 = simd::set_avx2(true);
+  if (!simd::use_avx2()) GTEST_SKIP() << "no AVX2 build to compare (CPU or build without it)";
   OccupancyGrid lanes(g), single(g);
   ScanIntegrator integ_lanes(g), integ_single(g);
   ScanOptions opt;
@@ -323,6 +324,15 @@ TEST(ScanIntegrator, BadArgumentsThrow) {
   EXPECT_THROW(integ.integrate(grid, {NAN, 0.1, 0.1}, pts, ScanOptions()), std::invalid_argument);
   OccupancyGrid other(GridGeometry({0, 0, 0}, {2, 1, 1}, 0.5));
   EXPECT_THROW(integ.integrate(other, {0.1, 0.1, 0.1}, pts, ScanOptions()), std::invalid_argument);
+  // The same cell count in another shape (2 x 2 x 2 against 4 x 2 x 1): still refused, naming both shapes.
+  OccupancyGrid reshaped(GridGeometry({0, 0, 0}, {2, 1, 0.5}, 0.5));
+  ASSERT_EQ(reshaped.geometry().num_cells(), g.num_cells());
+  try {
+    integ.integrate(reshaped, {0.1, 0.1, 0.1}, pts, ScanOptions());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2 x 2 x 2 grid used with a 4 x 2 x 1"), std::string::npos) << e.what();
+  }
   try {
     opt = ScanOptions();
     opt.max_range = -2.5;
