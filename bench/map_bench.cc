@@ -3,6 +3,8 @@
 // 5 m, 5 m range, 0.3 m cells, a 30 x 30 x 10 m grid.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include <octomap/octomap.h>
 
 #include "coexplore/map/scan_integrator.h"
@@ -72,10 +74,61 @@ void BM_OctomapInsertScan(benchmark::State& state) { octomap_insert(state, true)
 // The mode the agreement test compares against (same rays as ours).
 void BM_OctomapInsertScanExact(benchmark::State& state) { octomap_insert(state, false); }
 
+// Why the 5x target cannot be met exactly: the rays OctoMap's discretised
+// insert saves are the ones that decide the grazed cells. Endpoints snapped to
+// the centres of sub-cells of res / Arg and deduplicated (what discretize does
+// with Arg = 1), then integrated exactly: counters give the rays cast and the
+// touched cells whose state (unknown / free / occupied) differs from the exact
+// integration of every point, against the 0.1% the agreement test allows.
+// The time includes snapping and deduplication (a sort).
+void BM_IntegrateSnappedScan(benchmark::State& state) {
+  const Frame& f = frame();
+  ScanOptions opt;
+  opt.max_range = 5.0;
+  opt.update_distance = false;
+  OccupancyGrid exact(f.geometry);
+  ScanIntegrator(f.geometry).integrate(exact, f.origin, f.points, opt);
+  const double s = f.geometry.resolution() / double(state.range(0));
+  const Eigen::Vector3d lo = f.geometry.min();
+  std::vector<std::pair<uint64_t, Eigen::Vector3f>> keyed;
+  std::vector<Eigen::Vector3f> snapped;
+  OccupancyGrid grid(f.geometry);
+  ScanIntegrator integ(f.geometry);
+  for (auto _ : state) {
+    keyed.clear();
+    for (const auto& p : f.points) {
+      const Eigen::Vector3d q = ((p.cast<double>() - lo) / s).array().floor();
+      const uint64_t key = (uint64_t(q.x()) << 42) | (uint64_t(q.y()) << 21) | uint64_t(q.z());
+      keyed.emplace_back(key, (lo + (q.array() + 0.5).matrix() * s).cast<float>());
+    }
+    std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    snapped.clear();
+    for (size_t i = 0; i < keyed.size(); ++i) {
+      if (i == 0 || keyed[i].first != keyed[i - 1].first) snapped.push_back(keyed[i].second);
+    }
+    state.PauseTiming();
+    grid = OccupancyGrid(f.geometry);  // a fresh map per iteration, so the counters compare one scan
+    state.ResumeTiming();
+    integ.integrate(grid, f.origin, snapped, opt);
+  }
+  int64_t touched = 0, differ = 0;
+  auto state_of = [](float l) { return l == 0.0f ? 0 : l > 0.0f ? 2 : 1; };
+  for (int64_t i = 0; i < f.geometry.num_cells(); ++i) {
+    const int a = state_of(exact.log_odds(i)), b = state_of(grid.log_odds(i));
+    if (a == 0 && b == 0) continue;
+    ++touched;
+    differ += a != b;
+  }
+  state.counters["rays"] = double(snapped.size());
+  state.counters["touched"] = double(touched);
+  state.counters["differ_pct"] = 100.0 * double(differ) / double(touched);
+}
+
 BENCHMARK(BM_IntegrateScan)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_IntegrateScanNoDistance)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OctomapInsertScan)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OctomapInsertScanExact)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IntegrateSnappedScan)->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace coexplore
