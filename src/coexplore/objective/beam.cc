@@ -64,10 +64,10 @@ template <class Lanes>
   double a_total = 0.0, b_total = 0.0;
   size_t lo = 0, hi = n - 1;  // pass d = 1: pairs (j, j + 1), j < n - 1
   for (size_t d = 1; lo < hi; ++d) {
-    typename Lanes::Sums sums{};
-    for (size_t j = lo; j < hi; j += 4) lanes.step(p, v, mu, j, d, sums);
-    a_total += Lanes::total_a(sums);
-    b_total += Lanes::total_b(sums);
+    typename Lanes::Sums pass{};
+    for (size_t j = lo; j < hi; j += 4) lanes.step(p, v, mu, j, d, pass);
+    a_total += Lanes::total_a(pass);
+    b_total += Lanes::total_b(pass);
     // The next pass's range (mu past the last event is far: the padding).
     while (lo < hi && mu[lo + d + 1] - mu[lo] > c.cut) ++lo;
     while (hi > lo && mu[hi + d] - mu[hi - 1] > c.cut) --hi;
