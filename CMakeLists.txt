@@ -38,5 +38,6 @@ endif()
 if(COEXPLORE_BUILD_TESTS)
   add_test(NAME python_hardware_comparison
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/test_hardware_comparison.py)
-  set_tests_properties(python_hardware_comparison PROPERTIES LABELS python)
+  add_test(NAME python_sweep_summary COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/test_sweep_summary.py)
+  set_tests_properties(python_hardware_comparison python_sweep_summary PROPERTIES LABELS python)
 endif()
