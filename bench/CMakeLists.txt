@@ -3,7 +3,7 @@ file(GLOB COEXPLORE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_executable(coexplore_bench ${COEXPLORE_BENCH_SOURCES})
 target_compile_options(coexplore_bench PRIVATE -Wall -Wextra)
 target_compile_definitions(coexplore_bench PRIVATE COEXPLORE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-foreach(layer sensor map io objective planning sim study)
+foreach(layer base sensor map io objective planning engine sim experiments)
   if(TARGET coexplore_${layer})
     target_link_libraries(coexplore_bench PRIVATE coexplore_${layer})
   endif()

@@ -10,7 +10,7 @@
 
 #include "coexplore/map/roi_frustum.h"
 #include "coexplore/map/scan_integrator.h"
-#include "coexplore/objective/heatmap2d.h"
+#include "coexplore/experiments/heatmap2d.h"
 #include "coexplore/objective/objective.h"
 #include "coexplore/sensor/depth_camera.h"
 #include "coexplore/sensor/frames.h"

@@ -1,5 +1,12 @@
 # The command-line tool: one executable, one file per subcommand.
-add_executable(coexplore_cli main.cc map_command.cc heatmap_command.cc trial_command.cc study_command.cc world_command.cc)
+add_executable(coexplore_cli main.cc figures.cc map_command.cc heatmap_command.cc trial_command.cc study_command.cc world_command.cc)
 set_target_properties(coexplore_cli PROPERTIES OUTPUT_NAME coexplore)
 target_compile_options(coexplore_cli PRIVATE -Wall -Wextra)
-target_link_libraries(coexplore_cli PRIVATE coexplore_study coexplore_io CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(coexplore_cli PRIVATE coexplore_experiments coexplore_engine coexplore_io CLI11::CLI11 spdlog::spdlog)
+# The example through the real command line (the README's main job) and its bad-input paths.
+if(COEXPLORE_BUILD_TESTS)
+  add_test(NAME coexplore_map_example_cli
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:coexplore_cli> -DSRC=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_cli -P ${PROJECT_SOURCE_DIR}/examples/simple_scene/check_cli.cmake)
+  set_tests_properties(coexplore_map_example_cli PROPERTIES LABELS cli)
+endif()

@@ -3,8 +3,6 @@
 // writes the CSVs atomically and renders the PNGs with python/heatmap_figures.py.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -14,8 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "coexplore/io/atomic_file.h"
-#include "coexplore/objective/heatmap2d.h"
+#include "coexplore/base/atomic_file.h"
+#include "coexplore/cli/figures.h"
+#include "coexplore/experiments/heatmap2d.h"
 
 namespace coexplore::cli {
 namespace {
@@ -30,45 +29,11 @@ struct HeatmapOptions {
   bool no_plots = false;
 };
 
-// The plotting script: --plot-script, else the source tree the binary was
-// built from, else python/ beside or above the executable or the working directory.
+// The plotting script: --plot-script, else python/heatmap_figures.py found from the executable.
 fs::path find_plot_script(const HeatmapOptions& o) {
   if (!o.plot_script.empty()) return o.plot_script;
-  std::vector<fs::path> candidates;
-#ifdef COEXPLORE_SOURCE_DIR
-  candidates.push_back(fs::path(COEXPLORE_SOURCE_DIR) / "python/heatmap_figures.py");
-#endif
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    for (fs::path d = exe.parent_path(); !d.empty() && d != d.root_path(); d = d.parent_path()) {
-      candidates.push_back(d / "python/heatmap_figures.py");
-    }
-  }
-  candidates.push_back(fs::current_path() / "python/heatmap_figures.py");
-  for (const auto& c : candidates) {
-    if (fs::is_regular_file(c, ec)) return c;
-  }
+  if (auto s = find_python_script("heatmap_figures.py")) return *s;
   throw std::runtime_error("python/heatmap_figures.py not found; pass --plot-script PATH or --no-plots");
-}
-
-// Runs argv without a shell (no quoting issues) and waits for it.
-void run_process(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) throw std::runtime_error("waitpid failed");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error(fmt::format("plotting failed: {} {} exited with status {}", args[0], args[1],
-                                         WIFEXITED(status) ? WEXITSTATUS(status) : -1));
-  }
 }
 
 void run_heatmap(const HeatmapOptions& o) {
@@ -86,7 +51,7 @@ void run_heatmap(const HeatmapOptions& o) {
              params.objective.resolved_planar_beams(params.resolution), params.objective.max_range, dir.string());
   if (o.no_plots) return;
   const fs::path script = find_plot_script(o);
-  run_process({o.python, script.string(), dir.string()});
+  run_python_script(o.python, script, {dir.string()});
   fmt::print("heatmap: wrote PNGs to {}\n", dir.string());
 }
 

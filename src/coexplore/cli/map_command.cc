@@ -8,9 +8,9 @@
 
 #include "coexplore/cli/commands.h"
 #include "coexplore/io/config.h"
-#include "coexplore/io/map_fusion.h"
+#include "coexplore/experiments/map_fusion.h"
 #include "coexplore/io/observation.h"
-#include "coexplore/io/yaml_util.h"
+#include "coexplore/base/yaml_util.h"
 
 namespace coexplore::cli {
 namespace {
@@ -39,10 +39,10 @@ void run_map(const MapArgs& args) {
     spdlog::warn("skipped {} non-finite (NaN/inf) points; they were not integrated", map.skipped_nonfinite);
   }
   write_map_outputs(map, args.out);
-  const MapCounts c = map.grid.counts();
+  const MapCounts c = map.grid().counts();
   spdlog::info("map: {} cells ({} unknown, {} free, {} occupied), {} ROI; entropy {:.1f} bits, ROI {:.1f} bits",
-               map.grid.num_cells(), c.unknown, c.free, c.occupied, c.roi, map.grid.map_entropy_bits(),
-               map.grid.roi_entropy_bits());
+               map.grid().num_cells(), c.unknown, c.free, c.occupied, c.roi, map.grid().map_entropy_bits(),
+               map.grid().roi_entropy_bits());
   spdlog::info("wrote {}/map.bt, cells.ply, stats.json", args.out);
 }
 

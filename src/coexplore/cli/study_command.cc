@@ -6,7 +6,8 @@
 #include <optional>
 
 #include "coexplore/cli/commands.h"
-#include "coexplore/study/study.h"
+#include "coexplore/cli/figures.h"
+#include "coexplore/experiments/study.h"
 
 namespace coexplore::cli {
 
@@ -26,7 +27,10 @@ void register_study_command(CLI::App& app) {
   CLI::App* merge = sub->add_subcommand("merge", "Merge the folders of a sharded study into one");
   merge->add_option("dirs", opt->merge_dirs, "Shard folders")->required();
   merge->add_option("--out", opt->merge_out, "Merged study folder")->required();
-  merge->callback([opt] { merge_studies({opt->merge_dirs.begin(), opt->merge_dirs.end()}, opt->merge_out); });
+  merge->callback([opt] {
+    merge_studies({opt->merge_dirs.begin(), opt->merge_dirs.end()}, opt->merge_out);
+    draw_study_figures(opt->merge_out);
+  });
   sub->callback([opt, merge] {
     if (merge->parsed()) return;
     if (opt->out.empty()) throw std::invalid_argument("study needs --out DIR");
@@ -36,6 +40,7 @@ void register_study_command(CLI::App& app) {
     const StudyConfig cfg = load_study_config_or_default(
         opt->config.empty() ? std::nullopt : std::optional<std::filesystem::path>(opt->config));
     const StudyRunReport r = run_study(cfg, opt->out, run);
+    draw_study_figures(opt->out);
     spdlog::info("study: {} trials run, {} found finished, {:.1f} s; report: {}/report.md", r.ran, r.already_done,
                  r.wall_s, opt->out);
   });

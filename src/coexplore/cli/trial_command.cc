@@ -5,10 +5,10 @@
 #include <optional>
 
 #include "coexplore/cli/commands.h"
-#include "coexplore/io/atomic_file.h"
+#include "coexplore/base/atomic_file.h"
 #include "coexplore/objective/params.h"
-#include "coexplore/study/study_config.h"
-#include "coexplore/study/trial.h"
+#include "coexplore/experiments/study_config.h"
+#include "coexplore/experiments/trial.h"
 
 namespace coexplore::cli {
 

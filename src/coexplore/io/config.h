@@ -21,7 +21,7 @@
 #include <string_view>
 #include <yaml-cpp/yaml.h>
 
-#include "coexplore/io/yaml_util.h"
+#include "coexplore/base/yaml_util.h"
 #include "coexplore/map/grid_geometry.h"
 #include "coexplore/map/occupancy_model.h"
 #include "coexplore/map/scan_integrator.h"

@@ -7,8 +7,8 @@
 #include <stb_image.h>
 #include <stdexcept>
 
-#include "coexplore/io/atomic_file.h"
-#include "coexplore/io/parse_util.h"
+#include "coexplore/base/atomic_file.h"
+#include "coexplore/base/parse_util.h"
 
 namespace coexplore {
 

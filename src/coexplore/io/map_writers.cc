@@ -4,7 +4,7 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "coexplore/io/atomic_file.h"
+#include "coexplore/base/atomic_file.h"
 
 namespace coexplore {
 
@@ -125,6 +125,21 @@ void write_json(std::ostream& out, const nlohmann::json& j) { out << j.dump(2) <
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
   write_file_atomic(path, [&](std::ostream& out) { write_json(out, j); });
+}
+
+void write_map_outputs(const OccupancyGrid& grid, const nlohmann::json& stats, const std::filesystem::path& out_dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
+    throw std::runtime_error(fmt::format("{}: exists and is not a directory", out_dir.string()));
+  }
+  fs::create_directories(out_dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot create {}: {}", out_dir.string(), ec.message()));
+  AtomicFileSet files;
+  files.stage(out_dir / "map.bt", [&](std::ostream& out) { write_octomap_bt(out, grid); });
+  files.stage(out_dir / "cells.ply", [&](std::ostream& out) { write_cells_ply(out, grid, PlyFormat::kBinaryLittleEndian); });
+  files.stage(out_dir / "stats.json", [&](std::ostream& out) { write_json(out, stats); });
+  files.commit();
 }
 
 }  // namespace coexplore

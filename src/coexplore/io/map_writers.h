@@ -1,6 +1,6 @@
 #pragma once
 // Writing the shared map: an OctoMap .bt, a PLY of occupied and ROI cells, and
-// statistics as JSON.
+// statistics as JSON, alone or as one set of outputs.
 
 #include <filesystem>
 #include <iosfwd>
@@ -46,5 +46,10 @@ nlohmann::json scan_report_json(const ScanReport& report);
 /// Writes JSON (indented, trailing newline) atomically.
 void write_json(std::ostream& out, const nlohmann::json& j);
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
+
+/// Writes out_dir/map.bt, cells.ply (binary) and stats.json (`stats`), creating
+/// out_dir if needed; all three are staged as temporaries and renamed only
+/// when all succeeded. Throws std::runtime_error naming the path otherwise.
+void write_map_outputs(const OccupancyGrid& grid, const nlohmann::json& stats, const std::filesystem::path& out_dir);
 
 }  // namespace coexplore

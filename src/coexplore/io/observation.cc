@@ -7,7 +7,7 @@
 #include "coexplore/io/depth_png.h"
 #include "coexplore/io/point_cloud.h"
 #include "coexplore/io/pose_yaml.h"
-#include "coexplore/io/yaml_util.h"
+#include "coexplore/base/yaml_util.h"
 
 namespace coexplore {
 namespace fs = std::filesystem;

@@ -6,8 +6,8 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "coexplore/io/atomic_file.h"
-#include "coexplore/io/parse_util.h"
+#include "coexplore/base/atomic_file.h"
+#include "coexplore/base/parse_util.h"
 #include "coexplore/io/point_cloud.h"
 
 namespace coexplore {

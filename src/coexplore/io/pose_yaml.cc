@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
-#include "coexplore/io/yaml_util.h"
+#include "coexplore/base/yaml_util.h"
 #include "coexplore/sensor/frames.h"
 
 namespace coexplore {

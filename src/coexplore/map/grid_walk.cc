@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <limits>
 
-#include "coexplore/util/simd.h"
+#include "coexplore/base/simd.h"
 
 namespace coexplore {
 namespace {

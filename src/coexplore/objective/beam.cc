@@ -1,7 +1,7 @@
 #include "coexplore/objective/beam.h"
 
 #include "coexplore/objective/fast_exp.h"
-#include "coexplore/util/simd.h"
+#include "coexplore/base/simd.h"
 
 #include <algorithm>
 #include <bit>

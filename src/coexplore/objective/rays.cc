@@ -1,6 +1,6 @@
 #include "coexplore/objective/rays.h"
 
-#include "coexplore/util/simd.h"
+#include "coexplore/base/simd.h"
 
 #include <fmt/format.h>
 

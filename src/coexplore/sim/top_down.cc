@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "coexplore/io/atomic_file.h"
+#include "coexplore/base/atomic_file.h"
 #include "coexplore/map/roi_frustum.h"
 #include "coexplore/sensor/depth_camera.h"
 #include "coexplore/sim/mesh_io.h"

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "test_util.h"
+#include "coexplore/base/test/test_util.h"
 
 namespace coexplore {
 namespace {

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <limits>
 
-#include "test_util.h"
+#include "coexplore/base/test/test_util.h"
 
 namespace coexplore {
 namespace {

@@ -3,9 +3,9 @@
 #include "coexplore/io/config.h"
 #include "coexplore/io/observation.h"
 #include "coexplore/io/pose_yaml.h"
-#include "coexplore/io/yaml_util.h"
+#include "coexplore/base/yaml_util.h"
 #include "coexplore/sensor/frames.h"
-#include "test_util.h"
+#include "coexplore/base/test/test_util.h"
 
 namespace coexplore {
 namespace {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "coexplore/map/voxel_traversal.h"
-#include "coexplore/util/simd.h"
+#include "coexplore/base/simd.h"
 
 namespace coexplore {
 namespace {

@@ -1,6 +1,6 @@
 // The per-scan rules, no-return handling and the distance update of eq. 1.
 #include "coexplore/map/scan_integrator.h"
-#include "coexplore/util/simd.h"
+#include "coexplore/base/simd.h"
 
 #include <gtest/gtest.h>
 

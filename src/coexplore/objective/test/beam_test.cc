@@ -10,7 +10,7 @@
 
 #include "coexplore/objective/beam.h"
 #include "coexplore/objective/fast_exp.h"
-#include "coexplore/util/simd.h"
+#include "coexplore/base/simd.h"
 
 namespace coexplore {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "coexplore/objective/evaluate.h"
 #include "coexplore/objective/objective.h"
-#include "coexplore/util/simd.h"
+#include "coexplore/base/simd.h"
 #include "coexplore/sensor/frames.h"
 
 namespace coexplore {

@@ -9,7 +9,7 @@
 #include <string>
 #include <type_traits>
 
-#include "coexplore/io/atomic_file.h"
+#include "coexplore/base/atomic_file.h"
 #include "coexplore/sensor/frames.h"
 #include "coexplore/sim/mesh_io.h"
 #include "coexplore/sim/top_down.h"

@@ -1,0 +1,48 @@
+#pragma once
+// A study config file: which trials (the `study` section) and how each runs
+// (the `trial`, `robot`, `human`, `objective` and `planning` sections).
+//
+//   preset: paper_sim            # or paper_hw: the Table I base settings
+//   study:
+//     environments: [single_wall, two_walls, multiple_obstacles, cave]
+//     objectives: [csqmi, roi_csqmi, oavi]
+//     seeds: 30                  # seeds first_seed .. first_seed + seeds - 1
+//     first_seed: 0
+//     duration_s: 600
+//   trial:
+//     resolution: 0.3            # 0: the world's own
+//     start_clearance: 0.2
+//     robot_extra_downsample: 1  # every e-th ray of the robot camera's image
+//     always_update_distance: false  # eq. 1 even for objectives that never read it
+//     robot_noise_stddev: 0.0
+//     human_noise_stddev: 0.0
+//   robot: {...}                 # io/config.h sensor section
+//   human: {...}                 # ... plus fov_fraction
+//   objective: {...}             # objective/params.h
+//   planning: {...}              # planning/planning_yaml.h
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "coexplore/experiments/study_plan.h"
+#include "coexplore/experiments/trial.h"
+
+namespace coexplore {
+
+struct StudyConfig {
+  StudyPlan plan;
+  TrialConfig trial;
+  /// The plan, the config text and the resolved planner settings as JSON:
+  /// what a study folder's fingerprint covers.
+  nlohmann::json resolved;
+};
+
+/// The built-in defaults (paper_sim) with every environment and objective, 30 seeds.
+StudyConfig default_study_config();
+/// Reads a study config (strict keys; errors name the file, section and key).
+StudyConfig load_study_config(const std::filesystem::path& path);
+/// Reads `path` if given, otherwise the defaults.
+StudyConfig load_study_config_or_default(const std::optional<std::filesystem::path>& path);
+
+}  // namespace coexplore

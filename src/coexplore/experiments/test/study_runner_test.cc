@@ -1,0 +1,162 @@
+// The study runner's bookkeeping with a stand-in trial: resume, shards, merge,
+// folders holding another study, and independence from the job count.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+
+#include "coexplore/experiments/aggregate.h"
+#include "coexplore/experiments/study.h"
+#include "coexplore/experiments/study_runner.h"
+
+namespace coexplore {
+namespace {
+namespace fs = std::filesystem;
+
+StudyPlan small_plan() {
+  StudyPlan p;
+  p.environments = {"a", "b"};
+  p.objectives = {"csqmi", "oavi"};
+  p.seeds = 3;
+  p.duration_s = 5;
+  return p;
+}
+
+// A deterministic stand-in trial whose numbers depend only on its key.
+TrialSummary fake_trial(const TrialKey& k, const fs::path& dir, std::atomic<int>* calls) {
+  if (calls) ++*calls;
+  std::vector<TimeSeriesRow> rows;
+  const double base = 100.0 + 10.0 * (k.env == "b") + static_cast<double>(k.seed);
+  for (int t = 0; t <= 5; ++t) rows.push_back({double(t), base - t * (k.objective == "oavi" ? 8 : 3), 1000.0 - t, 0, 0, 0, 0, 1.0});
+  std::ofstream(dir / "timeseries.csv") << timeseries_csv(rows);
+  TrialSummary s;
+  s.env = k.env;
+  s.objective = k.objective;
+  s.seed = k.seed;
+  s.duration_s = 5;
+  s.roi_entropy_initial = rows.front().roi_entropy;
+  s.roi_entropy_final = rows.back().roi_entropy;
+  s.map_entropy_initial = 1000;
+  s.map_entropy_final = 995;
+  return s;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("coexplore_study_test_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+const nlohmann::json kConfig = to_json(small_plan());
+
+TEST(ShardTest, ParsesAndRejects) {
+  const Shard s = Shard::Parse("2/3");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 3);
+  EXPECT_TRUE(s.contains(1));
+  EXPECT_FALSE(s.contains(2));
+  for (const char* bad : {"3/2", "0/2", "1/0", "a/b", "1", "1/2x", "-1/2", ""}) {
+    EXPECT_THROW(Shard::Parse(bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(StudyRunnerTest, ResumesWithoutRerunningFinishedTrials) {
+  const fs::path dir = fresh_dir("resume");
+  const StudyPlan plan = small_plan();
+  const std::string fp = claim_study_dir(dir, kConfig);
+  std::atomic<int> calls{0};
+  StudyRunOptions opt;
+  opt.jobs = 2;
+  opt.progress = false;
+  int failures_left = 4;  // the first run "dies" after some trials
+  std::mutex mu;
+  EXPECT_THROW(run_study_trials(dir, plan, fp, opt,
+                                [&](const TrialKey& k, const fs::path& d) {
+                                  {
+                                    std::lock_guard l(mu);
+                                    if (k.seed == 2 && failures_left-- > 0) throw std::runtime_error("killed");
+                                  }
+                                  return fake_trial(k, d, &calls);
+                                }),
+               std::runtime_error);
+  const int first = calls.load();
+  EXPECT_EQ(first, 8);  // 12 trials, the 4 with seed 2 failed
+  const auto again = run_study_trials(dir, plan, fp, opt, [&](const TrialKey& k, const fs::path& d) {
+    return fake_trial(k, d, &calls);
+  });
+  EXPECT_EQ(again.already_done, 8u);
+  EXPECT_EQ(again.ran, 4u);
+  EXPECT_EQ(calls.load(), 12);
+  EXPECT_EQ(load_trials(dir, plan).size(), 12u);
+}
+
+TEST(StudyRunnerTest, RefusesAFolderHoldingAnotherStudy) {
+  const fs::path dir = fresh_dir("other");
+  claim_study_dir(dir, kConfig);
+  const auto before = fs::last_write_time(dir / "study.json");
+  EXPECT_THROW(claim_study_dir(dir, nlohmann::json{{"plan", "different"}}), std::invalid_argument);
+  EXPECT_EQ(fs::last_write_time(dir / "study.json"), before);
+  EXPECT_NO_THROW(claim_study_dir(dir, kConfig));
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(StudyRunnerTest, MergedShardsEqualTheUnshardedStudyWhateverTheJobs) {
+  const StudyPlan plan = small_plan();
+  StudyRunOptions opt;
+  opt.progress = false;
+  auto trial = [](const TrialKey& k, const fs::path& d) { return fake_trial(k, d, nullptr); };
+  const fs::path whole = fresh_dir("whole");
+  opt.jobs = 1;
+  run_study_trials(whole, plan, claim_study_dir(whole, kConfig), opt, trial);
+  std::vector<fs::path> shards;
+  for (int k = 1; k <= 3; ++k) {
+    const fs::path d = fresh_dir("shard" + std::to_string(k));
+    opt.jobs = 2;
+    opt.shard = Shard::Parse(fmt::format("{}/3", k));
+    const auto r = run_study_trials(d, plan, claim_study_dir(d, kConfig), opt, trial);
+    EXPECT_EQ(r.in_slice, 4u);
+    shards.push_back(d);
+  }
+  const fs::path merged = fresh_dir("merged");
+  merge_studies(shards, merged);
+  finalize_study(whole, plan);
+  EXPECT_EQ(read_text(merged / "trials.csv"), read_text(whole / "trials.csv"));
+  EXPECT_EQ(read_text(merged / "summary.json"), read_text(whole / "summary.json"));
+  EXPECT_EQ(read_text(merged / "curves.csv"), read_text(whole / "curves.csv"));
+  EXPECT_TRUE(fs::exists(merged / "report.md"));
+}
+
+TEST(StudyRunnerTest, MergeRefusesShardsOfDifferentStudies) {
+  const fs::path a = fresh_dir("ma"), b = fresh_dir("mb");
+  claim_study_dir(a, kConfig);
+  claim_study_dir(b, nlohmann::json{{"plan", "x"}});
+  EXPECT_THROW(merge_studies({a, b}, fresh_dir("mout")), std::invalid_argument);
+}
+
+TEST(AggregateTest, GroupStatisticsMatchHandComputedValues) {
+  const fs::path dir = fresh_dir("agg");
+  const StudyPlan plan = small_plan();
+  StudyRunOptions opt;
+  opt.progress = false;
+  run_study_trials(dir, plan, claim_study_dir(dir, kConfig), opt,
+                   [](const TrialKey& k, const fs::path& d) { return fake_trial(k, d, nullptr); });
+  const auto groups = aggregate(load_trials(dir, plan), plan);
+  ASSERT_EQ(groups.size(), 4u);
+  const GroupStats& g = groups[1];  // env a, oavi: seeds 0..2 -> initial 100, 101, 102
+  EXPECT_EQ(g.env, "a");
+  EXPECT_EQ(g.objective, "oavi");
+  EXPECT_EQ(g.trials, 3u);
+  EXPECT_DOUBLE_EQ(g.roi_entropy_initial.mean, 101.0);
+  EXPECT_DOUBLE_EQ(g.roi_entropy_initial.std, 1.0);
+  EXPECT_DOUBLE_EQ(g.roi_entropy_reduction.mean, 40.0);
+  ASSERT_EQ(g.t.size(), 6u);
+  EXPECT_DOUBLE_EQ(g.roi_mean[5], 61.0);
+}
+
+}  // namespace
+}  // namespace coexplore

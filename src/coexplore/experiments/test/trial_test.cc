@@ -1,0 +1,217 @@
+// Short real trials: outputs, determinism, safety; and the proof that the
+// study's cheaper robot camera (fewer rays) builds the same map.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "coexplore/map/roi_frustum.h"
+#include "coexplore/objective/objective.h"
+#include "coexplore/map/scan_integrator.h"
+#include "coexplore/sensor/frames.h"
+#include "coexplore/sim/ray_scene.h"
+#include "coexplore/experiments/trial.h"
+
+namespace coexplore {
+namespace {
+
+TrialConfig short_config(double seconds) {
+  TrialConfig c;
+  c.duration_s = seconds;
+  c.robot_sim.extra_downsample = 4;
+  return c;
+}
+
+TEST(TrialTest, ShortTrialIsSafeAndReducesEntropy) {
+  const World world = load_world("single_wall");
+  for (const char* objective : {"csqmi", "roi_csqmi", "oavi"}) {
+    const TrialOutcome o = run_trial(world, objective, 3, short_config(20));
+    ASSERT_EQ(o.series.size(), 21u) << objective;
+    EXPECT_EQ(o.summary.collisions, 0) << objective;
+    EXPECT_GT(o.summary.roi_entropy_initial, 0.0);
+    EXPECT_LT(o.summary.map_entropy_final, o.summary.map_entropy_initial) << objective;
+    EXPECT_LE(o.summary.roi_entropy_final, o.summary.roi_entropy_initial) << objective;
+    EXPECT_GT(o.summary.distance_m, 1.0) << objective << ": the robot should move";
+    EXPECT_NEAR(o.series.front().map_entropy, o.summary.map_entropy_initial, 1e-9);
+    EXPECT_GT(o.summary.plan_ms_mean, 0.0);
+    // The running entropy sums agree with a recomputation from the cells.
+    const auto [map_h, roi_h] = o.map->recompute_entropy_bits();
+    EXPECT_NEAR(map_h, o.summary.map_entropy_final, 1e-6 * map_h);
+    EXPECT_NEAR(roi_h, o.summary.roi_entropy_final, 1e-6 * std::max(roi_h, 1.0));
+  }
+}
+
+// The hardware setting: the arena's ceiling cells are 0.30 m above the flying
+// height, so a margin that reached them would leave the robot turning in place.
+TEST(TrialTest, ArenaRobotFliesUnderTheCeiling) {
+  const World world = load_world("arena");
+  TrialConfig c = TrialConfig::PaperHw();
+  c.duration_s = 20;
+  for (const char* objective : {"roi_csqmi", "oavi"}) {
+    const TrialOutcome o = run_trial(world, objective, 1, c);
+    EXPECT_EQ(o.summary.collisions, 0) << objective;
+    EXPECT_GT(o.summary.distance_m, 2.0) << objective << ": the robot should fly, not turn in place";
+  }
+}
+
+TEST(TrialTest, SameSeedSameTrialOtherSeedOtherStart) {
+  const World world = load_world("two_walls");
+  const TrialOutcome a = run_trial(world, "oavi", 7, short_config(8));
+  const TrialOutcome b = run_trial(world, "oavi", 7, short_config(8));
+  const TrialOutcome c = run_trial(world, "oavi", 8, short_config(8));
+  ASSERT_EQ(a.series.size(), b.series.size());
+  for (size_t i = 0; i < a.series.size(); ++i) {
+    EXPECT_EQ(a.series[i].x, b.series[i].x);
+    EXPECT_EQ(a.series[i].y, b.series[i].y);
+    EXPECT_EQ(a.series[i].roi_entropy, b.series[i].roi_entropy);
+    EXPECT_EQ(a.series[i].map_entropy, b.series[i].map_entropy);
+  }
+  EXPECT_NE(a.series[0].x, c.series[0].x);
+  // The start lies in the 4 x 4 m box around the human.
+  for (const auto* t : {&a, &c}) {
+    EXPECT_LE(std::fabs(t->series[0].x - world.human_position().x()), 2.0 + 1e-9);
+    EXPECT_LE(std::fabs(t->series[0].y - world.human_position().y()), 2.0 + 1e-9);
+  }
+}
+
+// CSQMI and ROI-CSQMI never read the obstacle distance, so a trial skips
+// eq. 1 for them: the same motions, entropies and cells as with the update,
+// bit for bit. OAVI reads it, so its map always carries distances.
+TEST(TrialTest, SkippingTheUnreadDistanceUpdateChangesNothing) {
+  const World world = load_world("two_walls");
+  auto finite_distances = [](const OccupancyGrid& m) {
+    return std::count_if(m.distance_data(), m.distance_data() + m.num_cells(),
+                         [](float d) { return std::isfinite(d); });
+  };
+  for (const char* objective : {"csqmi", "roi_csqmi", "oavi"}) {
+    TrialConfig with = short_config(15);
+    with.always_update_distance = true;
+    const TrialOutcome a = run_trial(world, objective, 5, short_config(15));
+    const TrialOutcome b = run_trial(world, objective, 5, with);
+    ASSERT_EQ(a.series.size(), b.series.size());
+    for (size_t i = 0; i < a.series.size(); ++i) {
+      EXPECT_EQ(a.series[i].x, b.series[i].x) << objective << " t=" << i;
+      EXPECT_EQ(a.series[i].y, b.series[i].y) << objective << " t=" << i;
+      EXPECT_EQ(a.series[i].z, b.series[i].z) << objective << " t=" << i;
+      EXPECT_EQ(a.series[i].yaw, b.series[i].yaw) << objective << " t=" << i;
+      EXPECT_EQ(a.series[i].roi_entropy, b.series[i].roi_entropy) << objective << " t=" << i;
+      EXPECT_EQ(a.series[i].map_entropy, b.series[i].map_entropy) << objective << " t=" << i;
+    }
+    EXPECT_TRUE(std::equal(a.map->log_odds_data(), a.map->log_odds_data() + a.map->num_cells(),
+                           b.map->log_odds_data()))
+        << objective;
+    EXPECT_TRUE(std::equal(a.map->flags_data(), a.map->flags_data() + a.map->num_cells(), b.map->flags_data()))
+        << objective;
+    EXPECT_EQ(a.trajectory, b.trajectory) << objective;
+    EXPECT_EQ(a.summary.collisions, b.summary.collisions) << objective;
+    EXPECT_EQ(a.summary.fallbacks, b.summary.fallbacks) << objective;
+    EXPECT_EQ(a.summary.distance_m, b.summary.distance_m) << objective;
+    EXPECT_EQ(a.summary.time_in_roi_fraction, b.summary.time_in_roi_fraction) << objective;
+    EXPECT_EQ(a.summary.early_occluded_distance_m, b.summary.early_occluded_distance_m) << objective;
+    EXPECT_GT(finite_distances(*b.map), 1000) << objective;
+    const bool reads = make_objective(objective, with.objective, with.robot.camera, a.map->geometry())->reads_distance();
+    EXPECT_EQ(reads, std::string(objective) == "oavi");
+    if (reads) {
+      EXPECT_EQ(finite_distances(*a.map), finite_distances(*b.map));
+    } else {
+      EXPECT_EQ(finite_distances(*a.map), 0) << objective << ": the update was not skipped";
+    }
+  }
+}
+
+TEST(TrialTest, RejectsUnknownObjectiveAndBadConfig) {
+  const World world = load_world("single_wall");
+  EXPECT_THROW(run_trial(world, "nbv", 0, short_config(2)), std::invalid_argument);
+  TrialConfig c = short_config(0);
+  EXPECT_THROW(run_trial(world, "oavi", 0, c), std::invalid_argument);
+}
+
+// The study runs the robot camera with every 4th ray of its 424 x 240 image
+// (107 x 61 rays spanning the whole FoV, 0.8 deg apart: 7 cm at 5 m). Over a flight of
+// 200 frames the map it builds must classify >= 99% of the observed cells as
+// the exact path does, with map and ROI entropy within 1%.
+TEST(TrialTest, SubsampledRobotCameraBuildsTheSameMap) {
+  for (const char* env : {"two_walls", "cave"}) {
+    const World world = load_world(env);
+    const RayScene scene(world.mesh);
+    const TrialConfig cfg;
+    const GridGeometry geom(world.box.min(), world.box.max(), 0.3);
+    OccupancyGrid exact(geom), cheap(geom);
+    ScanIntegrator ie(geom), ic(geom);
+    const double d_max = cfg.robot.camera.max_range();
+    const RoiFrustum roi(cfg.human.camera, world.human_pose, cfg.human.camera.max_range(), cfg.human.fov_fraction);
+    mark_roi(exact, roi);
+    mark_roi(cheap, roi);
+    const SimulatedCamera human(cfg.human.camera, cfg.human_sim);
+    const auto hp = human.capture(scene, world.human_pose, 1);
+    ie.integrate(exact, world.human_position(), hp, cfg.human.scan_options(d_max));
+    ic.integrate(cheap, world.human_position(), hp, cfg.human.scan_options(d_max));
+    SimCameraOptions sub = cfg.robot_sim;
+    sub.extra_downsample = 4;
+    const SimulatedCamera full_cam(cfg.robot.camera, cfg.robot_sim), sub_cam(cfg.robot.camera, sub);
+    // A slow turning flight near the human, inside the start box.
+    const Eigen::Vector3d c0 = world.human_position();
+    for (int k = 0; k < 200; ++k) {
+      const double a = 0.02 * k;
+      const Eigen::Vector3d p = c0 + Eigen::Vector3d(1.2 * std::cos(a), 1.2 * std::sin(a), 0.0);
+      if (scene.sphere_contact(p, 0.3)) continue;
+      const auto pose = camera_pose_from_yaw(p, world.human_yaw() + 0.6 * std::sin(0.05 * k));
+      ie.integrate(exact, p, full_cam.capture(scene, pose, k), cfg.robot.scan_options(d_max));
+      ic.integrate(cheap, p, sub_cam.capture(scene, pose, k), cfg.robot.scan_options(d_max));
+    }
+    int64_t observed = 0, same = 0;
+    int64_t conf[3][3] = {};
+    for (int64_t i = 0; i < exact.num_cells(); ++i) {
+      if (!exact.observed(i) && !cheap.observed(i)) continue;
+      conf[int(exact.state(i))][int(cheap.state(i))]++;
+      ++observed;
+      same += exact.state(i) == cheap.state(i);
+    }
+    ASSERT_GT(observed, 1000) << env;
+    // Most differences are cells the exact path only grazes (exact free, cheap
+    // unknown: conf[1][0]) and surface cells seen at grazing angles.
+    std::printf("%s: %.4f of %ld observed cells agree; free->unknown %ld, occupied->free %ld\n", env,
+                double(same) / observed, long(observed), long(conf[1][0]), long(conf[2][1]));
+    EXPECT_GE(double(same) / observed, 0.99) << env << ": " << same << " of " << observed;
+    // What the planner sees, at 63 viewpoints around the flight in groups of 21:
+    // both maps pick the same best view in most groups; CSQMI scores stay within
+    // 5% of the group's best. OAVI reads the obstacle distances, which fewer rays
+    // fill more sparsely behind surfaces: its scores move by up to ~45% of the
+    // group's best (measured 27% two_walls, 44% cave), a known cost of the
+    // cheaper camera that the closing note reports.
+    for (const char* name : {"oavi", "csqmi"}) {
+      const auto objective = make_objective(name, cfg.objective, cfg.robot.camera, geom);
+      double worst = 0;
+      int same_best = 0;
+      for (int group = 0; group < 3; ++group) {
+        std::vector<Eigen::Isometry3d> views;
+        for (int v = 0; v < 21; ++v) {
+          const double a = 2.0 * group + 0.3 * v;
+          views.push_back(camera_pose_from_yaw(c0 + Eigen::Vector3d(1.5 * std::cos(a), 1.5 * std::sin(a), 0.0),
+                                               world.human_yaw() + 0.25 * (v % 7 - 3)));
+        }
+        const auto se = score_viewpoints(*objective, exact, views);
+        const auto sc = score_viewpoints(*objective, cheap, views);
+        const double best = *std::max_element(se.begin(), se.end());
+        for (size_t v = 0; v < views.size(); ++v) worst = std::max(worst, std::fabs(sc[v] - se[v]) / best);
+        same_best += std::max_element(se.begin(), se.end()) - se.begin() == std::max_element(sc.begin(), sc.end()) - sc.begin();
+      }
+      std::printf("%s %s: worst score difference / best score %.4f, same best view in %d/3 groups\n", env, name, worst, same_best);
+      if (std::string(name) == "csqmi") {
+        EXPECT_LT(worst, 0.05) << env << " " << name;
+      }
+      EXPECT_GE(same_best, 2) << env << " " << name;
+    }
+    EXPECT_NEAR(cheap.map_entropy_bits(), exact.map_entropy_bits(), 0.01 * exact.map_entropy_bits()) << env;
+    EXPECT_NEAR(cheap.roi_entropy_bits(), exact.roi_entropy_bits(), 0.01 * exact.roi_entropy_bits()) << env;
+  }
+}
+
+}  // namespace
+}  // namespace coexplore
+
+// Rejected speed option, for the record: walking the eq. 1 extension behind
+// each hit cell once per frame instead of once per ray kept occupancy
+// identical but moved OAVI scores by up to 25% of the best (two_walls), so the
+// integrator walks every ray.

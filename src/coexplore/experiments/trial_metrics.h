@@ -1,0 +1,62 @@
+#pragma once
+// The per-trial metrics that feed the study's claims (METHOD.md §9), each
+// updated once per simulated second from the map and the robot's position.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "coexplore/map/occupancy_grid.h"
+
+namespace coexplore {
+
+/// Fraction of the seconds after the robot first entered the ROI that it spent
+/// inside it. The second of entry starts the count; each later second adds
+/// one, and one more inside when the robot is inside then.
+class RoiDwell {
+ public:
+  /// One row: whether the robot is inside the ROI; `first` for the t = 0 row,
+  /// which can start the count but never adds to it.
+  void add_second(bool inside, bool first);
+  /// 0 when the robot never entered (or entered in the last second).
+  double fraction() const { return since_entry_ > 0 ? double(inside_) / since_entry_ : 0.0; }
+
+ private:
+  int64_t since_entry_ = -1, inside_ = 0;
+};
+
+/// The first second at which ROI entropy fell to half its initial value.
+class RoiHalfTime {
+ public:
+  explicit RoiHalfTime(double initial_bits) : initial_(initial_bits) {}
+  void add_second(double t, double roi_bits);
+  /// -1 when it never did.
+  double seconds() const { return t_; }
+
+ private:
+  double initial_, t_ = -1.0;
+};
+
+/// Which part of the hidden ROI the robot explores first: the mean distance
+/// from the human of the first `count` occluded ROI cells (ROI cells still
+/// unknown after the human's view) that become observed, in index order within
+/// a second.
+class EarlyOccludedDistance {
+ public:
+  /// Takes the occluded cells from the map just after the human's view.
+  EarlyOccludedDistance(const OccupancyGrid& map, const Eigen::Vector3d& human, int count = 100);
+  void add_second(const OccupancyGrid& map);
+  /// -1 when no occluded cell was observed.
+  double metres() const { return n_ > 0 ? sum_ / n_ : -1.0; }
+  int64_t occluded_cells() const { return static_cast<int64_t>(cells_.size()); }
+
+ private:
+  std::vector<int64_t> cells_;
+  std::vector<char> seen_;
+  Eigen::Vector3d human_;
+  int count_;
+  double sum_ = 0.0;
+  int64_t n_ = 0;
+};
+
+}  // namespace coexplore
