@@ -34,7 +34,7 @@ nlohmann::json totals_json(int64_t frames, int64_t points, int64_t rays, int64_t
 Explorer::Explorer(const ExplorerConfig& config, std::string_view objective)
     : config_((config.validate(), config)),
       geometry_(config.map.grid.geometry()),
-      map_(std::make_unique<OccupancyGrid>(geometry_)),
+      map_(std::make_unique<OccupancyGrid>(geometry_, config.map.robot.model)),
       integrator_(geometry_),
       objective_(make_objective(objective, config.objective, config.map.robot.camera, geometry_)),
       planner_(geometry_, config.planner) {
@@ -195,7 +195,7 @@ void Explorer::save(const std::filesystem::path& dir, const nlohmann::json& extr
 }
 
 void Explorer::reset() {
-  map_ = std::make_unique<OccupancyGrid>(geometry_);
+  map_ = std::make_unique<OccupancyGrid>(geometry_, config_.map.robot.model);
   integrator_ = ScanIntegrator(geometry_);
   roi_views_.clear();
   committed_.reset();

@@ -1,5 +1,7 @@
 #include "coexplore/engine/explorer_config.h"
 
+#include <fmt/format.h>
+
 #include "coexplore/planning/planning_yaml.h"
 
 namespace coexplore {
@@ -8,6 +10,11 @@ void ExplorerConfig::validate() const {
   (void)map.grid.geometry();  // throws for an empty box or a bad resolution
   map.robot.model.validate();
   map.human.model.validate();
+  if (!map.human.model.same_clamping(map.robot.model)) {
+    throw std::invalid_argument(fmt::format(
+        "human.occupancy: p_min {} and p_max {} must equal robot.occupancy's ({}, {}): the map has one clamping range",
+        map.human.model.p_min, map.human.model.p_max, map.robot.model.p_min, map.robot.model.p_max));
+  }
   objective.validate();
   planner.validate();
 }

@@ -130,20 +130,18 @@ nlohmann::json to_json(const GroupStats& g) {
           {"collisions", g.collisions}};
 }
 
+std::string trials_csv_row(const TrialSummary& s) {
+  return fmt::format("{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{},{:.3f}",
+                     s.env, s.objective, s.seed, s.duration_s, s.collisions, s.roi_entropy_initial,
+                     s.roi_entropy_final, s.map_entropy_initial, s.map_entropy_final, s.plan_ms_mean, s.plan_ms_std,
+                     s.distance_m, s.time_in_roi_fraction, s.roi_half_time_s, s.early_occluded_distance_m,
+                     s.fallbacks, s.wall_s);
+}
+
 void write_aggregates(const fs::path& dir, const std::vector<TrialData>& trials,
                       const std::vector<GroupStats>& groups) {
-  std::string csv =
-      "env,objective,seed,duration_s,collisions,roi_entropy_initial,roi_entropy_final,"
-      "map_entropy_initial,map_entropy_final,plan_ms_mean,plan_ms_std,distance_m,"
-      "time_in_roi_fraction,roi_half_time_s,early_occluded_distance_m,fallbacks,wall_s\n";
-  for (const auto& t : trials) {
-    const auto& s = t.summary;
-    csv += fmt::format("{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{},{:.3f}\n",
-                       s.env, s.objective, s.seed, s.duration_s, s.collisions, s.roi_entropy_initial,
-                       s.roi_entropy_final, s.map_entropy_initial, s.map_entropy_final, s.plan_ms_mean,
-                       s.plan_ms_std, s.distance_m, s.time_in_roi_fraction, s.roi_half_time_s,
-                       s.early_occluded_distance_m, s.fallbacks, s.wall_s);
-  }
+  std::string csv = std::string(kTrialsCsvHeader) + "\n";
+  for (const auto& t : trials) csv += trials_csv_row(t.summary) + "\n";
   std::string curves = "env,objective,t,roi_mean,roi_std,map_mean,map_std\n";
   nlohmann::json summary = nlohmann::json::array();
   for (const auto& g : groups) {

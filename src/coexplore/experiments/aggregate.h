@@ -48,6 +48,13 @@ std::vector<TrialData> load_trials(const std::filesystem::path& dir, const Study
 std::vector<GroupStats> aggregate(const std::vector<TrialData>& trials, const StudyPlan& plan);
 nlohmann::json to_json(const GroupStats& g);
 
+/// The header of trials.csv, and one trial's row (no trailing newline).
+inline constexpr const char* kTrialsCsvHeader =
+    "env,objective,seed,duration_s,collisions,roi_entropy_initial,roi_entropy_final,"
+    "map_entropy_initial,map_entropy_final,plan_ms_mean,plan_ms_std,distance_m,"
+    "time_in_roi_fraction,roi_half_time_s,early_occluded_distance_m,fallbacks,wall_s";
+std::string trials_csv_row(const TrialSummary& summary);
+
 /// Writes trials.csv, curves.csv (per-second means/stds) and summary.json.
 void write_aggregates(const std::filesystem::path& dir, const std::vector<TrialData>& trials,
                       const std::vector<GroupStats>& groups);

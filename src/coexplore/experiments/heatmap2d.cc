@@ -53,7 +53,7 @@ Heatmap2D compute_heatmap2d(const Heatmap2DParams& params) {
   const int n = params.cells;
   const double res = params.resolution;
   const GridGeometry geom = GridGeometry::Planar({0.0, 0.0}, {n * res, n * res}, res);
-  Heatmap2D h{n, n, OccupancyGrid(geom), {}, {}, {}, {}, {}, {}, {}, {}};
+  Heatmap2D h{n, n, OccupancyGrid(geom, params.human_model), {}, {}, {}, {}, {}, {}, {}, {}};
   h.truth.assign(static_cast<size_t>(n) * n, 0);
   for (int y = params.obstacle[1]; y <= params.obstacle[3]; ++y) {
     for (int x = params.obstacle[0]; x <= params.obstacle[2]; ++x) h.truth[size_t(y) * n + x] = 1;

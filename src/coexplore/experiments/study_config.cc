@@ -76,7 +76,7 @@ StudyConfig load_study_config(const std::filesystem::path& path) {
     c.trial.human_sim.noise_stddev = get_or(trial, "trial", "human_noise_stddev", c.trial.human_sim.noise_stddev);
 
     c.trial.robot = parse_sensor_section(file.section("robot"), "robot", c.trial.robot);
-    c.trial.human = parse_human_section(file.section("human"), "human", c.trial.human);
+    c.trial.human = parse_human_section(file.section("human"), "human", human_defaults_for(c.trial.robot, c.trial.human));
     c.trial.robot_sim.no_return = c.trial.robot.no_return;
     c.trial.human_sim.no_return = c.trial.human.no_return;
     ObjectiveParams obj_defaults = c.trial.objective;

@@ -20,6 +20,12 @@ ScanOptions SensorConfig::scan_options(double distance_max) const {
 SensorConfig default_robot_sensor() { return SensorConfig{}; }
 HumanSensorConfig default_human_sensor() { return HumanSensorConfig{}; }
 
+HumanSensorConfig human_defaults_for(const SensorConfig& robot, HumanSensorConfig human) {
+  human.model.p_min = robot.model.p_min;
+  human.model.p_max = robot.model.p_max;
+  return human;
+}
+
 GridConfig parse_grid_section(const YAML::Node& node, std::string_view section) {
   if (!node || node.IsNull()) {
     throw std::invalid_argument(fmt::format("section '{}' is missing (needs min, max, resolution)", section));
@@ -147,7 +153,7 @@ MapConfig parse_map_config(ConfigFile& file) {
     MapConfig c;
     c.grid = parse_grid_section(file.section("grid"), "grid");
     c.robot = parse_sensor_section(file.section("robot"), "robot", default_robot_sensor());
-    c.human = parse_human_section(file.section("human"), "human", default_human_sensor());
+    c.human = parse_human_section(file.section("human"), "human", human_defaults_for(c.robot));
     return c;
   });
 }

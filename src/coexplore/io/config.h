@@ -63,6 +63,9 @@ struct MapConfig {
 /// Table I defaults: robot D455 at 5 m, 2x downsampling; human D455 at 10 m, 4x, 40%.
 SensorConfig default_robot_sensor();
 HumanSensorConfig default_human_sensor();
+/// `human` (the Table I human by default) with the robot's clamping bounds:
+/// the map has one clamping range, the robot's, so an absent human bound follows it.
+HumanSensorConfig human_defaults_for(const SensorConfig& robot, HumanSensorConfig human = default_human_sensor());
 
 /// Parses the `grid` section: min and max required, resolution defaults to 0.3.
 /// Throws std::invalid_argument naming the key (also for min >= max or a

@@ -2,8 +2,13 @@
 
 namespace coexplore {
 
-OccupancyGrid::OccupancyGrid(const GridGeometry& geometry)
+OccupancyGrid::OccupancyGrid(const GridGeometry& geometry, const OccupancyModel& model)
     : geom_(geometry),
+      model_((model.validate(), model)),
+      l_min_(model.l_min()),
+      l_max_(model.l_max()),
+      certain_free_(model.certain_free_log_odds()),
+      certain_occupied_(model.certain_occupied_log_odds()),
       log_odds_(geometry.num_cells(), 0.0f),
       flags_(geometry.num_cells(), 0),
       distance_(geometry.num_cells(), std::numeric_limits<float>::infinity()),

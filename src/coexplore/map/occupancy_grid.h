@@ -9,6 +9,7 @@
 
 #include "coexplore/map/entropy.h"
 #include "coexplore/map/grid_geometry.h"
+#include "coexplore/map/occupancy_model.h"
 
 namespace coexplore {
 
@@ -22,17 +23,22 @@ struct MapCounts {
   int64_t roi = 0;
 };
 
-/// Dense occupancy grid. A cell is unknown until its first update; an observed
-/// cell is occupied when its log-odds is >= 0 (OctoMap's threshold 0.5), else free.
-/// Map and ROI entropy are kept as running sums so that reading them is O(1).
+/// Dense occupancy grid (METHOD.md §1). A cell is unknown until its first
+/// update; an observed cell is occupied when its log-odds is >= 0 (OctoMap's
+/// threshold 0.5), else free. The grid owns its occupancy model: the clamping
+/// bounds every update respects, and so which cells are certain. Map and ROI
+/// entropy are kept as running sums so that reading them is O(1).
 class OccupancyGrid {
  public:
-  static constexpr uint8_t kObserved = 1;
-  static constexpr uint8_t kRoi = 2;
+  /// Log-odds at or above which an observed cell is occupied (p = 0.5).
+  static constexpr float kOccupiedLogOdds = 0.0f;
 
-  explicit OccupancyGrid(const GridGeometry& geometry);
+  /// Throws std::invalid_argument for an invalid model.
+  explicit OccupancyGrid(const GridGeometry& geometry, const OccupancyModel& model = {});
 
   const GridGeometry& geometry() const { return geom_; }
+  /// The model whose clamping bounds this map's cells respect.
+  const OccupancyModel& model() const { return model_; }
   int64_t num_cells() const { return static_cast<int64_t>(log_odds_.size()); }
 
   float log_odds(int64_t i) const { return log_odds_[i]; }
@@ -43,12 +49,16 @@ class OccupancyGrid {
   float distance(int64_t i) const { return distance_[i]; }
   CellState state(int64_t i) const {
     if (!(flags_[i] & kObserved)) return CellState::kUnknown;
-    return log_odds_[i] >= 0.0f ? CellState::kOccupied : CellState::kFree;
+    return log_odds_[i] >= kOccupiedLogOdds ? CellState::kOccupied : CellState::kFree;
   }
+  /// Observed and at the lower / upper clamp of the model (within
+  /// kClampLogOddsTolerance): no further update can make it more certain.
+  bool at_free_clamp(int64_t i) const { return observed(i) && log_odds_[i] <= certain_free_; }
+  bool at_occupied_clamp(int64_t i) const { return observed(i) && log_odds_[i] >= certain_occupied_; }
 
-  /// l += delta, clamped to [l_min, l_max]; marks the cell observed.
-  void add_log_odds(int64_t i, float delta, float l_min, float l_max) {
-    set_log_odds(i, std::min(std::max(log_odds_[i] + delta, l_min), l_max));
+  /// l += delta, clamped to the model's [l_min, l_max]; marks the cell observed.
+  void add_log_odds(int64_t i, float delta) {
+    set_log_odds(i, std::min(std::max(log_odds_[i] + delta, l_min_), l_max_));
   }
   /// Sets a cell's log-odds and marks it observed (used by readers and tests).
   void set_log_odds(int64_t i, float l);
@@ -69,7 +79,8 @@ class OccupancyGrid {
   /// does not depend on the order the ROI was marked in.
   std::optional<Eigen::Vector3d> roi_centroid() const;
 
-  // Raw arrays, indexed by GridGeometry::linear, for hot loops.
+  // Raw arrays, indexed by GridGeometry::linear, for hot loops and bindings.
+  // Decode the flags with observed() / roi(), never by their bits.
   const float* log_odds_data() const { return log_odds_.data(); }
   const uint8_t* flags_data() const { return flags_.data(); }
   const float* distance_data() const { return distance_.data(); }
@@ -77,7 +88,13 @@ class OccupancyGrid {
   float* distance_data_mut() { return distance_.data(); }
 
  private:
+  static constexpr uint8_t kObserved = 1;
+  static constexpr uint8_t kRoi = 2;
+
   GridGeometry geom_;
+  OccupancyModel model_;
+  float l_min_, l_max_;
+  double certain_free_, certain_occupied_;  // model_.certain_*_log_odds()
   std::vector<float> log_odds_;
   std::vector<uint8_t> flags_;
   std::vector<float> distance_;

@@ -1,5 +1,6 @@
 #include "coexplore/map/occupancy_model.h"
 
+#include <cmath>
 #include <fmt/format.h>
 #include <stdexcept>
 
@@ -29,5 +30,13 @@ float OccupancyModel::l_hit() const { return static_cast<float>(log_odds_from_pr
 float OccupancyModel::l_miss() const { return static_cast<float>(log_odds_from_probability(p_miss)); }
 float OccupancyModel::l_min() const { return static_cast<float>(log_odds_from_probability(p_min)); }
 float OccupancyModel::l_max() const { return static_cast<float>(log_odds_from_probability(p_max)); }
+
+double OccupancyModel::certain_free_log_odds() const {
+  return std::log(p_min / (1.0 - p_min)) + kClampLogOddsTolerance;
+}
+
+double OccupancyModel::certain_occupied_log_odds() const {
+  return std::log(p_max / (1.0 - p_max)) - kClampLogOddsTolerance;
+}
 
 }  // namespace coexplore

@@ -20,6 +20,17 @@ struct OccupancyModel {
   float l_miss() const;
   float l_min() const;
   float l_max() const;
+  /// Whether another model clamps to the same bounds.
+  bool same_clamping(const OccupancyModel& other) const { return p_min == other.p_min && p_max == other.p_max; }
+  /// logit(p_min) + kClampLogOddsTolerance: an observed cell at or below it
+  /// sits at the lower clamp (METHOD.md §4.5).
+  double certain_free_log_odds() const;
+  /// logit(p_max) - kClampLogOddsTolerance: at or above it, at the upper clamp.
+  double certain_occupied_log_odds() const;
 };
+
+/// Log-odds tolerance of the clamp comparison: far above float rounding of
+/// logit(p) near +-3.5 (under 2.4e-7), far below one sensor update (|logit(0.4)| = 0.41).
+inline constexpr double kClampLogOddsTolerance = 1e-4;
 
 }  // namespace coexplore

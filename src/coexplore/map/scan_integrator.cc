@@ -77,11 +77,15 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
                                             origin.y(), origin.z()));
   }
   options.validate();
+  if (!options.model.same_clamping(grid.model())) {
+    throw std::invalid_argument(fmt::format(
+        "the sensor's clamping bounds [{}, {}] differ from the map's [{}, {}]: the map has one clamping range",
+        options.model.p_min, options.model.p_max, grid.model().p_min, grid.model().p_max));
+  }
   begin_scan();
   const uint32_t touched = scan_ << 1;
   const uint32_t hit_mark = touched | 1u;
   const float l_hit = options.model.l_hit(), l_miss = options.model.l_miss();
-  const float l_min = options.model.l_min(), l_max = options.model.l_max();
   const double max_range = options.max_range;
   ScanReport report;
 
@@ -105,7 +109,7 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
     ++report.hits;
     if (mark_[idx] != hit_mark) {
       mark_[idx] = hit_mark;
-      grid.add_log_odds(idx, l_hit, l_min, l_max);
+      grid.add_log_odds(idx, l_hit);
       ++report.cells_hit;
     }
   }
@@ -121,7 +125,7 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
   auto miss = [&](int64_t idx) {
     if ((mark_[idx] >> 1) != scan_) {
       mark_[idx] = touched;
-      grid.add_log_odds(idx, l_miss, l_min, l_max);
+      grid.add_log_odds(idx, l_miss);
       ++missed;
     }
   };

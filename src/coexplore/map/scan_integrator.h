@@ -14,6 +14,7 @@ namespace coexplore {
 
 /// How one sensor's scans are fused.
 struct ScanOptions {
+  /// The sensor's hit and miss updates; its clamping bounds must be the map's.
   OccupancyModel model;
   /// Points farther than this from the origin are no-return rays: they clear
   /// the cells up to max_range and mark nothing occupied.

@@ -64,8 +64,8 @@ Scratch& thread_scratch() {
 
 }  // namespace
 
-ClampRule ClampRule::from(const ObjectiveParams& p) {
-  return {p.certain_free_log_odds(), p.certain_occupied_log_odds(), p.clamped_cells_certain};
+ClampRule ClampRule::from(const ObjectiveParams& p, const OccupancyModel& model) {
+  return {model.certain_free_log_odds(), model.certain_occupied_log_odds(), p.clamped_cells_certain};
 }
 
 CellOccupancy cell_occupancy(float l, const ClampRule& rule) {
@@ -97,14 +97,13 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
   const GridGeometry& g = map.geometry();
   const Eigen::Matrix3d rot = pose.linear();
   const float* log_odds = map.log_odds_data();
-  const uint8_t* flags = map.flags_data();
   const float* dist = map.distance_data();
   const double range = params.max_range;
   const double sigma = params.range_sigma;
   const double band = params.csqmi_band_sigmas;
 
   Scratch& s = thread_scratch();
-  s.memo.configure(ClampRule::from(params));
+  s.memo.configure(ClampRule::from(params, map.model()));
   const size_t cap = RayCaster::max_ray_cells(g, range);
   if (s.index.size() < 4 * cap) {
     s.index.resize(4 * cap);
@@ -133,9 +132,8 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     double pv = 1.0;
     for (size_t i = 0; i < n; ++i) {
       const int64_t idx = index[4 * i];
-      const uint8_t f = flags[idx];
-      const bool observed = f & OccupancyGrid::kObserved;
-      const bool roi = f & OccupancyGrid::kRoi;
+      const bool observed = map.observed(idx);
+      const bool roi = map.roi(idx);
       // An unknown cell has log-odds 0 exactly: o = 0.5, H = 1 bit.
       double o = 0.5, h = 1.0;
       CsqmiCellFactors cf{0.5, 0.5};

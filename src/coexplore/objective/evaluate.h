@@ -12,13 +12,13 @@
 namespace coexplore {
 
 /// How an observed cell's log-odds becomes the o and H the objectives use
-/// (ObjectiveParams::clamped_cells_certain and its bounds, in log-odds).
+/// (ObjectiveParams::clamped_cells_certain with the map's clamping bounds).
 struct ClampRule {
   double free_at_or_below;      ///< log-odds at or below which a cell is certain free
   double occupied_at_or_above;  ///< log-odds at or above which a cell is certain occupied
   bool certain;                 ///< false: every cell keeps its probability
-  /// The rule `params` asks for.
-  static ClampRule from(const ObjectiveParams& params);
+  /// The rule `params` asks for on a map of `model` (OccupancyGrid::model()).
+  static ClampRule from(const ObjectiveParams& params, const OccupancyModel& model);
 };
 
 /// Occupancy probability and entropy (bits) of an observed cell.

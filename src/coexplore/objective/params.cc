@@ -32,20 +32,6 @@ void ObjectiveParams::validate() const {
   if (planar_beams < 0) {
     throw std::invalid_argument(fmt::format("planar_beams must be non-negative, got {}", planar_beams));
   }
-  if (!(clamp_p_min > 0.0 && clamp_p_min < 0.5)) {
-    throw std::invalid_argument(fmt::format("clamp_p_min must be in (0, 0.5), got {}", clamp_p_min));
-  }
-  if (!(clamp_p_max > 0.5 && clamp_p_max < 1.0)) {
-    throw std::invalid_argument(fmt::format("clamp_p_max must be in (0.5, 1), got {}", clamp_p_max));
-  }
-}
-
-double ObjectiveParams::certain_free_log_odds() const {
-  return std::log(clamp_p_min / (1.0 - clamp_p_min)) + kClampLogOddsTolerance;
-}
-
-double ObjectiveParams::certain_occupied_log_odds() const {
-  return std::log(clamp_p_max / (1.0 - clamp_p_max)) - kClampLogOddsTolerance;
 }
 
 double ObjectiveParams::resolved_ray_spacing(double resolution) const {
@@ -96,14 +82,12 @@ ObjectiveParams parse_objective_params(const YAML::Node& section, ObjectiveParam
     else if (key == "ray_spacing") p.ray_spacing = read_scalar<double>(v, key);
     else if (key == "max_range") p.max_range = read_scalar<double>(v, key);
     else if (key == "planar_beams") p.planar_beams = read_scalar<int>(v, key);
-    else if (key == "clamp_p_min") p.clamp_p_min = read_scalar<double>(v, key);
-    else if (key == "clamp_p_max") p.clamp_p_max = read_scalar<double>(v, key);
     else if (key == "clamped_cells_certain") p.clamped_cells_certain = read_scalar<bool>(v, key);
     else {
       throw std::invalid_argument(fmt::format(
           "unknown key 'objective.{}' (allowed: alpha_roi, alpha_pa, range_sigma, "
-          "csqmi_band_sigmas, ray_spacing, max_range, planar_beams, clamp_p_min, clamp_p_max, "
-          "clamped_cells_certain)",
+          "csqmi_band_sigmas, ray_spacing, max_range, planar_beams, "
+          "clamped_cells_certain; the clamping bounds are the map's: robot.occupancy)",
           key));
     }
   }

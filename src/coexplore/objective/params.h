@@ -36,44 +36,32 @@ struct ObjectiveParams {
   /// ceil(2 pi / spacing).
   int planar_beams = 0;
 
-  /// Clamped cells count as certain -- a decision neither the paper nor
-  /// method.md states. With OctoMap's clamping (p_min 0.1192, p_max 0.971) a
-  /// cell at the lower bound keeps H(0.1192) = 0.53 bits, so CSQMI (and OAVI's
+  /// Clamped cells count as certain (METHOD.md §4.5, DECISIONS.md). With
+  /// OctoMap's clamping (p_min 0.1192, p_max 0.971) a cell at the lower bound keeps H(0.1192) = 0.53 bits, so CSQMI (and OAVI's
   /// I_UA) would rate a ray through known free space above a ray through
   /// unknown space and the robot would stare at known free space. OctoMap
   /// treats clamped nodes as stable, and so do the objectives: with
   /// clamped_cells_certain, an observed cell whose log-odds is at or below
-  /// logit(clamp_p_min) is taken as o = 0, one at or above logit(clamp_p_max)
-  /// as o = 1, both with H = 0. The comparison is in log-odds with a tolerance
-  /// of kClampLogOddsTolerance, because the map stores float(logit(p)). Only
+  /// logit(p_min) + tolerance is taken as o = 0, one at or above logit(p_max) - tolerance
+  /// as o = 1, both with H = 0. The bounds are the map's own
+  /// (OccupancyGrid::model(), its at_free_clamp / at_occupied_clamp). Only
   /// the objectives do this; the map's entropy metric still counts 0.53 bits
-  /// per clamped-free cell. The bounds must match the map's OccupancyModel
-  /// (the defaults are OctoMap's, as are OccupancyModel's).
-  double clamp_p_min = 0.1192;
-  /// Upper clamping bound of the map (see clamp_p_min).
-  double clamp_p_max = 0.971;
+  /// per clamped-free cell.
+  ///
   /// Treat clamped cells as certain (true, the default) or score them with
   /// their clamped probability as the plain formulas do (false).
   bool clamped_cells_certain = true;
 
   /// Throws std::invalid_argument naming the bad value: a negative alpha,
   /// a non-positive sigma or band, a negative spacing or beam count, a
-  /// non-positive max range, clamp bounds outside 0 < clamp_p_min < 0.5 <
-  /// clamp_p_max < 1, or any non-finite value other than an infinite band.
+  /// non-positive max range, or any non-finite value other than an infinite band.
   void validate() const;
-  /// logit(clamp_p_min) + tolerance: observed log-odds at or below it are certain free.
-  double certain_free_log_odds() const;
-  /// logit(clamp_p_max) - tolerance: observed log-odds at or above it are certain occupied.
-  double certain_occupied_log_odds() const;
   /// The spacing actually used on a grid of `resolution`.
   double resolved_ray_spacing(double resolution) const;
   /// The fan size actually used on a planar grid of `resolution`.
   int resolved_planar_beams(double resolution) const;
 };
 
-/// Log-odds tolerance of the clamp comparison: far above float rounding of
-/// logit(p) near +-3.5 (under 2.4e-7), far below one sensor update (|logit(0.4)| = 0.41).
-inline constexpr double kClampLogOddsTolerance = 1e-4;
 
 /// The objective names make_objective accepts: "csqmi", "roi_csqmi", "oavi".
 inline constexpr std::string_view kObjectiveNames[] = {"csqmi", "roi_csqmi", "oavi"};
@@ -83,7 +71,7 @@ void check_objective_name(std::string_view name);
 
 /// Reads an objective section (a YAML map) over `defaults`. Keys: alpha_roi,
 /// alpha_pa, range_sigma, csqmi_band_sigmas (.inf = exact), ray_spacing,
-/// max_range, planar_beams, clamp_p_min, clamp_p_max, clamped_cells_certain
+/// max_range, planar_beams, clamped_cells_certain
 /// (a bool). An unknown key, a non-map section or a value of the
 /// wrong type throws std::invalid_argument naming it; the result is validated.
 /// A null/undefined node returns the (validated) defaults.

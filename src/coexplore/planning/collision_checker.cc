@@ -129,8 +129,6 @@ CollisionResult CollisionChecker::check_samples(const OccupancyGrid& map,
   const double r2_occupied = checked_radius_ * checked_radius_;
   const double r2_other = body_radius() * body_radius();  // unknown cells, outside the map
   const bool unknown_blocks = config_.unknown == UnknownPolicy::kBlocked;
-  const float* lo = map.log_odds_data();
-  const uint8_t* fl = map.flags_data();
   const CellIndex& dims = geom_.dims();
   const bool planar = geom_.is_planar();
   // Body cells are free; a margin cell blocks a sample closer to it than the
@@ -163,9 +161,10 @@ CollisionResult CollisionChecker::check_samples(const OccupancyGrid& map,
         why = CollisionReason::kOutOfBounds;
       }
       if (i >= 0) {
-        if (!(fl[i] & OccupancyGrid::kObserved)) {
+        const CellState state = map.state(i);
+        if (state == CellState::kUnknown) {
           if (unknown_blocks) why = CollisionReason::kUnknown;
-        } else if (lo[i] >= 0.0f) {
+        } else if (state == CellState::kOccupied) {
           why = CollisionReason::kOccupied;
         }
       }

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <vector>
 
@@ -190,6 +192,49 @@ TEST_F(ExplorerTest, ResetForgetsEverything) {
 
 TEST(ExplorerConfigTest, UnknownObjectiveIsRefused) {
   EXPECT_THROW(Explorer(small_config(), "entropy"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace coexplore
+
+namespace coexplore {
+namespace {
+
+// The map owns the clamping bounds and the objectives ask it: raising
+// robot.occupancy.p_min in a config makes the cells missed four times
+// certain free (0.4^4 odds reach p = 0.165 < 0.2), so they stop adding
+// information, while the default bound (0.1192) leaves them uncertain.
+TEST(ExplorerOwnership, RobotPMinSetsWhatTheObjectiveTreatsAsCertain) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "coexplore_engine_pmin";
+  std::filesystem::create_directories(dir);
+  const std::string grid = "grid: {min: [0, 0, 0], max: [12, 12, 4], resolution: 0.3}\n";
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  const ExplorerConfig plain = load_explorer_config(write("plain.yaml", grid));
+  const ExplorerConfig raised = load_explorer_config(write("raised.yaml", grid + "robot: {occupancy: {p_min: 0.2}}\n"));
+  EXPECT_EQ(raised.map.human.model.p_min, 0.2);  // the human follows the map's one range
+  double scores[2];
+  int64_t clamped[2];
+  int k = 0;
+  for (const ExplorerConfig* c : {&plain, &raised}) {
+    Explorer ex(*c, "csqmi");
+    const Eigen::Isometry3d pose = camera_pose_from_yaw(kHuman, 0.0);
+    const auto far = wall_points(DepthCamera::D455(6.0, 16), 30.0);  // no returns: misses only
+    ex.add_human_view(0.0, pose, far);
+    for (int f = 1; f <= 3; ++f) ex.add_robot_frame(f, pose, far);
+    clamped[k] = 0;
+    for (int64_t i = 0; i < ex.map().num_cells(); ++i) clamped[k] += ex.map().at_free_clamp(i);
+    scores[k++] = ex.objective().score(ex.map(), pose);
+  }
+  EXPECT_EQ(clamped[0], 0);
+  EXPECT_GT(clamped[1], 100);
+  EXPECT_LT(scores[1], scores[0]);
+  // A human bound that contradicts the map's is refused.
+  EXPECT_THROW(load_explorer_config(write("bad.yaml", grid + "human: {occupancy: {p_min: 0.3}}\n")),
+               std::invalid_argument);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

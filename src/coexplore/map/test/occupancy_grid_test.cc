@@ -50,9 +50,9 @@ TEST(OccupancyGrid, RunningEntropyMatchesRecompute) {
     const int64_t c = cell(rng);
     const int o = op(rng);
     if (o < 4) {
-      grid.add_log_odds(c, m.l_miss(), m.l_min(), m.l_max());
+      grid.add_log_odds(c, m.l_miss());
     } else if (o < 8) {
-      grid.add_log_odds(c, m.l_hit(), m.l_min(), m.l_max());
+      grid.add_log_odds(c, m.l_hit());
     } else {
       grid.set_roi(c, o == 8);
     }
@@ -67,14 +67,14 @@ TEST(OccupancyGrid, RunningEntropyMatchesRecompute) {
 TEST(OccupancyGrid, ClampsAtBounds) {
   OccupancyGrid grid(GridGeometry({0, 0, 0}, {1, 1, 1}, 0.5));
   const OccupancyModel m;
-  for (int i = 0; i < 50; ++i) grid.add_log_odds(0, m.l_hit(), m.l_min(), m.l_max());
-  for (int i = 0; i < 50; ++i) grid.add_log_odds(1, m.l_miss(), m.l_min(), m.l_max());
+  for (int i = 0; i < 50; ++i) grid.add_log_odds(0, m.l_hit());
+  for (int i = 0; i < 50; ++i) grid.add_log_odds(1, m.l_miss());
   EXPECT_FLOAT_EQ(grid.log_odds(0), m.l_max());
   EXPECT_FLOAT_EQ(grid.log_odds(1), m.l_min());
   EXPECT_NEAR(grid.probability(0), 0.971, 1e-6);
   EXPECT_NEAR(grid.probability(1), 0.1192, 1e-6);
   // One miss takes a clamped occupied cell below the bound; it stays occupied.
-  grid.add_log_odds(0, m.l_miss(), m.l_min(), m.l_max());
+  grid.add_log_odds(0, m.l_miss());
   EXPECT_FLOAT_EQ(grid.log_odds(0), m.l_max() + m.l_miss());
   EXPECT_EQ(grid.state(0), CellState::kOccupied);
   EXPECT_EQ(grid.state(1), CellState::kFree);

@@ -55,8 +55,8 @@ inline void reference_integrate(OccupancyGrid& grid, const Eigen::Vector3d& orig
   }
   for (int64_t i : occupied) free.erase(i);
   const OccupancyModel& m = o.model;
-  for (int64_t i : free) grid.add_log_odds(i, m.l_miss(), m.l_min(), m.l_max());
-  for (int64_t i : occupied) grid.add_log_odds(i, m.l_hit(), m.l_min(), m.l_max());
+  for (int64_t i : free) grid.add_log_odds(i, m.l_miss());
+  for (int64_t i : occupied) grid.add_log_odds(i, m.l_hit());
 }
 
 }  // namespace coexplore::testing

@@ -82,7 +82,9 @@ TEST_F(Row, RepeatedScansClamp) {
   m.p_min = 0.3;
   m.p_max = 0.8;
   opt.model = m;
-  OccupancyGrid other(g);
+  // The map owns its clamping range: a sensor with other bounds is refused.
+  EXPECT_THROW(integ.integrate(grid, origin, pts, opt), std::invalid_argument);
+  OccupancyGrid other(g, m);
   for (int i = 0; i < 10; ++i) integ.integrate(other, origin, pts, opt);
   EXPECT_NEAR(other.probability(g.linear({2, 1, 1})), 0.3, 1e-6);
   EXPECT_NEAR(other.probability(g.linear({6, 1, 1})), 0.8, 1e-6);

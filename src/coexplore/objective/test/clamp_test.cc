@@ -25,7 +25,7 @@ OccupancyGrid missed(const GridGeometry& g, int misses) {
   const OccupancyModel model;
   OccupancyGrid m(g);
   for (int64_t i = 0; i < m.num_cells(); ++i) {
-    for (int k = 0; k < misses; ++k) m.add_log_odds(i, model.l_miss(), model.l_min(), model.l_max());
+    for (int k = 0; k < misses; ++k) m.add_log_odds(i, model.l_miss());
     m.set_roi(i, true);
   }
   return m;
@@ -37,10 +37,10 @@ std::unique_ptr<Objective> make(std::string_view name, const GridGeometry& g, Ob
 
 TEST(ClampedCells, CellOccupancyAtTheClampingBounds) {
   const OccupancyModel model;
-  const ClampRule on = ClampRule::from(ObjectiveParams{});
+  const ClampRule on = ClampRule::from(ObjectiveParams{}, model);
   ObjectiveParams off_params;
   off_params.clamped_cells_certain = false;
-  const ClampRule off = ClampRule::from(off_params);
+  const ClampRule off = ClampRule::from(off_params, model);
   // The map stores float(logit(p_min)) and float(logit(p_max)).
   EXPECT_EQ(cell_occupancy(model.l_min(), on).o, 0.0);
   EXPECT_EQ(cell_occupancy(model.l_min(), on).entropy, 0.0);
@@ -84,11 +84,17 @@ TEST(ClampedCells, SwitchOffKeepsThePlainFormula) {
   const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(5, 15, 5)), 0.0);
   ObjectiveParams off;
   off.clamped_cells_certain = false;
-  ObjectiveParams elsewhere;
-  elsewhere.clamp_p_min = 0.01;
-  elsewhere.clamp_p_max = 0.999;
+  // The same log-odds on a map whose model clamps elsewhere: nothing is at its bounds.
+  OccupancyModel wide;
+  wide.p_min = 0.01;
+  wide.p_max = 0.999;
+  OccupancyGrid elsewhere(g, wide);
+  for (int64_t i = 0; i < clamped.num_cells(); ++i) {
+    elsewhere.set_log_odds(i, clamped.log_odds(i));
+    elsewhere.set_roi(i, clamped.roi(i));
+  }
   for (const char* name : kAll) {
-    EXPECT_EQ(make(name, g, off)->score(clamped, pose), make(name, g, elsewhere)->score(clamped, pose)) << name;
+    EXPECT_EQ(make(name, g, off)->score(clamped, pose), make(name, g)->score(elsewhere, pose)) << name;
   }
   EXPECT_GT(make("csqmi", g, off)->score(clamped, pose), make("csqmi", g, off)->score(unknown, pose));
   const RayPattern rays = viewpoint_ray_pattern(off, DepthCamera::D455(5.0, 2), g);
@@ -101,7 +107,7 @@ TEST(ClampedCells, SwitchOffKeepsThePlainFormula) {
 // truncation, no memo.
 ViewpointEvaluation reference(const OccupancyGrid& m, const Eigen::Isometry3d& pose, const RayPattern& rays,
                               const ObjectiveParams& p) {
-  const ClampRule rule = ClampRule::from(p);
+  const ClampRule rule = ClampRule::from(p, m.model());
   std::vector<RayCell> cells(RayCaster::max_ray_cells(m.geometry(), p.max_range));
   const RayCaster caster(m.geometry(), pose.translation());
   CsqmiScratch s;

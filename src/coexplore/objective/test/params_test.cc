@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "coexplore/map/occupancy_model.h"
 #include "coexplore/objective/params.h"
 
 namespace coexplore {
@@ -24,12 +25,11 @@ TEST(ObjectiveParams, TableIDefaults) {
   EXPECT_EQ(p.alpha_pa, 0.15);
   EXPECT_EQ(p.max_range, 5.0);
   EXPECT_DOUBLE_EQ(p.resolved_ray_spacing(0.3), 0.06);
-  // Clamped cells are certain by default, with OctoMap's bounds.
+  // Clamped cells are certain by default, at the map's bounds (OctoMap's by default).
   EXPECT_TRUE(p.clamped_cells_certain);
-  EXPECT_EQ(p.clamp_p_min, 0.1192);
-  EXPECT_EQ(p.clamp_p_max, 0.971);
-  EXPECT_NEAR(p.certain_free_log_odds(), std::log(0.1192 / 0.8808) + kClampLogOddsTolerance, 1e-15);
-  EXPECT_NEAR(p.certain_occupied_log_odds(), std::log(0.971 / 0.029) - kClampLogOddsTolerance, 1e-15);
+  const OccupancyModel m;
+  EXPECT_NEAR(m.certain_free_log_odds(), std::log(0.1192 / 0.8808) + kClampLogOddsTolerance, 1e-15);
+  EXPECT_NEAR(m.certain_occupied_log_odds(), std::log(0.971 / 0.029) - kClampLogOddsTolerance, 1e-15);
   EXPECT_NO_THROW(p.validate());
 }
 
@@ -50,12 +50,6 @@ TEST(ObjectiveParams, ValidationNamesTheBadValue) {
   p = {};
   p.csqmi_band_sigmas = INFINITY;
   EXPECT_NO_THROW(p.validate());
-  p = {};
-  p.clamp_p_min = 0.6;
-  EXPECT_NE(error_of([&] { p.validate(); }).find("clamp_p_min must be in (0, 0.5), got 0.6"), std::string::npos);
-  p = {};
-  p.clamp_p_max = 1.0;
-  EXPECT_NE(error_of([&] { p.validate(); }).find("clamp_p_max must be in (0.5, 1), got 1"), std::string::npos);
   EXPECT_NE(error_of([] { check_objective_name("csqmy"); }).find("unknown objective 'csqmy'"), std::string::npos);
   EXPECT_NO_THROW(check_objective_name("roi_csqmi"));
 }
@@ -63,7 +57,7 @@ TEST(ObjectiveParams, ValidationNamesTheBadValue) {
 TEST(ObjectiveParams, ParsesYamlSection) {
   const YAML::Node n = YAML::Load(
       "alpha_roi: 0.2\nalpha_pa: 0.05\nrange_sigma: 0.05\ncsqmi_band_sigmas: .inf\n"
-      "ray_spacing: 0.04\nmax_range: 2\nplanar_beams: 90\nclamp_p_min: 0.2\nclamp_p_max: 0.9\n"
+      "ray_spacing: 0.04\nmax_range: 2\nplanar_beams: 90\n"
       "clamped_cells_certain: false\n");
   const ObjectiveParams p = parse_objective_params(n);
   EXPECT_EQ(p.alpha_roi, 0.2);
@@ -73,8 +67,6 @@ TEST(ObjectiveParams, ParsesYamlSection) {
   EXPECT_EQ(p.ray_spacing, 0.04);
   EXPECT_EQ(p.max_range, 2.0);
   EXPECT_EQ(p.planar_beams, 90);
-  EXPECT_EQ(p.clamp_p_min, 0.2);
-  EXPECT_EQ(p.clamp_p_max, 0.9);
   EXPECT_FALSE(p.clamped_cells_certain);
   // Missing section: defaults; a partial section keeps the other defaults.
   EXPECT_EQ(parse_objective_params(YAML::Node()).alpha_pa, 0.15);
@@ -91,7 +83,8 @@ TEST(ObjectiveParams, YamlErrorsNameTheKeyOrValue) {
   EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("clamped_cells_certain: maybe")); })
                 .find("objective.clamped_cells_certain: expected true or false, got 'maybe'"),
             std::string::npos);
-  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("clamp_p_max: 0.4")); }).find("clamp_p_max"),
+  // The clamping bounds are the map's (robot.occupancy), not the objective's.
+  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("clamp_p_max: 0.4")); }).find("unknown key 'objective.clamp_p_max'"),
             std::string::npos);
   EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("[1, 2]")); }).find("must be a map"),
             std::string::npos);
