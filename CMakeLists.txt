@@ -34,6 +34,7 @@ add_subdirectory(src/coexplore/cli)
 if(COEXPLORE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+include(cmake/Install.cmake)
 
 # The figure scripts' own tests (Debian's python3-matplotlib, /usr/bin/python3).
 if(COEXPLORE_BUILD_TESTS)
@@ -41,4 +42,12 @@ if(COEXPLORE_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/test_hardware_comparison.py)
   add_test(NAME python_sweep_summary COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/test_sweep_summary.py)
   set_tests_properties(python_hardware_comparison python_sweep_summary PROPERTIES LABELS python)
+  # The installed package from outside: install into a scratch prefix, then
+  # configure, build and run examples/consumer against it alone.
+  add_test(NAME install_consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+                   -DWORK=${PROJECT_BINARY_DIR}/install_consumer
+                   -DCXX=${CMAKE_CXX_COMPILER} "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+                   -P ${PROJECT_SOURCE_DIR}/examples/consumer/check_install.cmake)
+  set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 900)
 endif()

@@ -1,4 +1,7 @@
 # Every dependency is a Debian 12 package; scripts/setup.sh installs them.
+# The packages the installed libraries need are found again by
+# cmake/coexploreConfig.cmake.in: keep the two lists in step.
+include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -10,11 +13,20 @@ find_package(octomap REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
-find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+include(${CMAKE_CURRENT_LIST_DIR}/coexploreStb.cmake)
+if(NOT TARGET coexplore::stb)
+  message(FATAL_ERROR "stb not found (stb_image.h and libstb; Debian: libstb-dev)")
+endif()
 
+# OctoMap's package defines the targets octomap (which links octomath); the
+# layers and tests name this wrapper, installed and exported with the layers
+# as coexplore::octomap.
+if(NOT TARGET octomap)
+  message(FATAL_ERROR "the octomap package defines no 'octomap' target")
+endif()
 add_library(coexplore_octomap INTERFACE)
-target_include_directories(coexplore_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(coexplore_octomap INTERFACE ${OCTOMAP_LIBRARIES})
+set_target_properties(coexplore_octomap PROPERTIES EXPORT_NAME octomap)
+target_link_libraries(coexplore_octomap INTERFACE octomap)
 
 if(COEXPLORE_BUILD_TESTS)
   find_package(GTest REQUIRED)
