@@ -17,6 +17,13 @@ void ExplorerConfig::validate() const {
   }
   objective.validate();
   planner.validate();
+  // One range: the rays a viewpoint casts and d_max of eq. 1 and of OAVI's
+  // proximity term are all the robot sensor's range (METHOD.md §3, §6).
+  if (objective.max_range != map.robot.camera.max_range()) {
+    throw std::invalid_argument(fmt::format(
+        "objective.max_range ({} m) must equal robot.max_range ({} m): rays, eq. 1 and OAVI share the robot's range",
+        objective.max_range, map.robot.camera.max_range()));
+  }
 }
 
 ExplorerConfig parse_explorer_config(ConfigFile& file) {

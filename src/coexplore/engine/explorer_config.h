@@ -14,7 +14,7 @@ namespace coexplore {
 
 /// The engine's settings. The map's occupancy model and eq. 1's d_max come
 /// from the robot sensor (the robot builds the map); the human sensor shares
-/// its clamping bounds.
+/// its clamping bounds, and the objective's range is the robot's.
 struct ExplorerConfig {
   MapConfig map;
   ObjectiveParams objective;

@@ -239,3 +239,24 @@ TEST(ExplorerOwnership, RobotPMinSetsWhatTheObjectiveTreatsAsCertain) {
 
 }  // namespace
 }  // namespace coexplore
+
+namespace coexplore {
+namespace {
+
+TEST(ExplorerConfigTest, ObjectiveRangeMustBeTheRobots) {
+  ExplorerConfig c = small_config();
+  c.objective.max_range = 4.0;
+  try {
+    c.validate();
+    ADD_FAILURE() << "a 4 m objective range beside a 5 m robot range was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("objective.max_range (4 m) must equal robot.max_range (5 m)"),
+              std::string::npos)
+        << e.what();
+  }
+  c.map.robot.camera = DepthCamera::D455(4.0, 16);
+  EXPECT_NO_THROW(c.validate());
+}
+
+}  // namespace
+}  // namespace coexplore

@@ -48,6 +48,7 @@ struct Case {
   const char* env;
   const char* objective;
   int seed;
+  friend void PrintTo(const Case& c, std::ostream* os) { *os << c.env << "/" << c.objective << "/" << c.seed; }
 };
 
 class CommittedTrials : public ::testing::TestWithParam<Case> {};
