@@ -67,17 +67,19 @@ void Explorer::check_pose(const Eigen::Isometry3d& pose, const char* call) const
   }
 }
 
-std::vector<Eigen::Vector3f> Explorer::to_world(const Eigen::Isometry3d& pose, std::span<const Eigen::Vector3f> points,
-                                                PointFrame frame, const char* call) const {
-  std::vector<Eigen::Vector3f> world(points.size());
-  const Eigen::Isometry3f f = pose.cast<float>();
+std::span<const Eigen::Vector3f> Explorer::to_world(const Eigen::Isometry3d& pose,
+                                                    std::span<const Eigen::Vector3f> points, PointFrame frame,
+                                                    const char* call) {
   for (size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) {
       throw std::invalid_argument(fmt::format("{}: point {} of {} is not finite", call, i, points.size()));
     }
-    world[i] = frame == PointFrame::kWorld ? points[i] : Eigen::Vector3f(f * points[i]);
   }
-  return world;
+  if (frame == PointFrame::kWorld) return points;
+  const Eigen::Isometry3f f = pose.cast<float>();
+  world_.resize(points.size());
+  for (size_t i = 0; i < points.size(); ++i) world_[i] = f * points[i];
+  return world_;
 }
 
 FrameReport Explorer::fuse(double t, const Eigen::Isometry3d& pose, std::span<const Eigen::Vector3f> world,
@@ -110,8 +112,7 @@ FrameReport Explorer::add_human_view(double t, const Eigen::Isometry3d& pose, st
   constexpr const char* kCall = "add_human_view";
   check_time(t, kCall);
   check_pose(pose, kCall);
-  const std::vector<Eigen::Vector3f> world = to_world(pose, points, frame, kCall);
-  return human_view(t, pose, config_.map.human.camera, world);
+  return human_view(t, pose, config_.map.human.camera, to_world(pose, points, frame, kCall));
 }
 
 FrameReport Explorer::add_human_view(double t, const Eigen::Isometry3d& pose, const DepthImage& depth,
@@ -119,8 +120,8 @@ FrameReport Explorer::add_human_view(double t, const Eigen::Isometry3d& pose, co
   constexpr const char* kCall = "add_human_view";
   check_time(t, kCall);
   check_pose(pose, kCall);
-  const std::vector<Eigen::Vector3f> world = camera.depth_to_points(depth, pose, config_.map.human.no_return);
-  return human_view(t, pose, camera, world);
+  world_ = camera.depth_to_points(depth, pose, config_.map.human.no_return);
+  return human_view(t, pose, camera, world_);
 }
 
 FrameReport Explorer::add_robot_frame(double t, const Eigen::Isometry3d& pose, std::span<const Eigen::Vector3f> points,
@@ -129,8 +130,7 @@ FrameReport Explorer::add_robot_frame(double t, const Eigen::Isometry3d& pose, s
   if (roi_views_.empty()) throw std::logic_error("add_robot_frame: no human view yet (add_human_view first)");
   check_time(t, kCall);
   check_pose(pose, kCall);
-  const std::vector<Eigen::Vector3f> world = to_world(pose, points, frame, kCall);
-  return fuse(t, pose, world, robot_scan_, robot_totals_);
+  return fuse(t, pose, to_world(pose, points, frame, kCall), robot_scan_, robot_totals_);
 }
 
 FrameReport Explorer::add_robot_frame(double t, const Eigen::Isometry3d& pose, const DepthImage& depth,
@@ -139,8 +139,8 @@ FrameReport Explorer::add_robot_frame(double t, const Eigen::Isometry3d& pose, c
   if (roi_views_.empty()) throw std::logic_error("add_robot_frame: no human view yet (add_human_view first)");
   check_time(t, kCall);
   check_pose(pose, kCall);
-  const std::vector<Eigen::Vector3f> world = camera.depth_to_points(depth, pose, config_.map.robot.no_return);
-  return fuse(t, pose, world, robot_scan_, robot_totals_);
+  world_ = camera.depth_to_points(depth, pose, config_.map.robot.no_return);
+  return fuse(t, pose, world_, robot_scan_, robot_totals_);
 }
 
 Plan Explorer::plan(double t, const RobotState& state) {

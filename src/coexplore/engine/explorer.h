@@ -139,9 +139,11 @@ class Explorer {
   };
   void check_time(double t, const char* call) const;
   void check_pose(const Eigen::Isometry3d& world_from_camera, const char* call) const;
-  std::vector<Eigen::Vector3f> to_world(const Eigen::Isometry3d& world_from_camera,
-                                        std::span<const Eigen::Vector3f> points, PointFrame frame,
-                                        const char* call) const;
+  // Checks every point is finite; world-frame points pass through, camera-frame
+  // ones are transformed into world_.
+  std::span<const Eigen::Vector3f> to_world(const Eigen::Isometry3d& world_from_camera,
+                                            std::span<const Eigen::Vector3f> points, PointFrame frame,
+                                            const char* call);
   FrameReport fuse(double t, const Eigen::Isometry3d& world_from_camera, std::span<const Eigen::Vector3f> world,
                    const ScanOptions& options, SensorTotals& totals);
   FrameReport human_view(double t, const Eigen::Isometry3d& world_from_camera, const DepthCamera& camera,
@@ -159,6 +161,7 @@ class Explorer {
   double committed_t_ = 0.0;
   std::optional<double> last_t_;
   SensorTotals human_totals_, robot_totals_;
+  std::vector<Eigen::Vector3f> world_;  // a frame's world-frame points, reused frame after frame
   int64_t plans_ = 0;
 };
 
