@@ -35,6 +35,25 @@ WINDOW_S = 99.0  # the paper plots its hardware runs over 0..99 s
 ROI_TIME_S = 20.0
 
 
+def size_band(excess):
+    """(low, high): a size is reproduced from half to twice the excess the paper
+    states, here as in report.md's rules (src/coexplore/experiments/claims.h)."""
+    return excess / 2.0, 2.0 * excess
+
+
+def ratio_band(ratio):
+    """size_band of a ratio's excess over 1, as ratios."""
+    low, high = size_band(ratio - 1.0)
+    return 1.0 + low, 1.0 + high
+
+
+# The stated sizes: ROI-CSQMI's ROI reduction twice OAVI's and 4x CSQMI's,
+# OAVI's map reduction 75% more than ROI-CSQMI's.
+ROI_VS_OAVI = ratio_band(2.0)    # 1.5 to 3
+ROI_VS_CSQMI = ratio_band(4.0)   # 2.5 to 7
+MAP_EXCESS = size_band(0.75)     # +37.5% to +150%
+
+
 def read_paper(name):
     """{objective: [(t, H, 0)]} from a data/paper CSV (blank field: no point; one run, so no error)."""
     with open(os.path.join(PAPER_DIR, name)) as f:
@@ -160,26 +179,29 @@ def verdicts(paper, ours):
     r = ours["roi"]
     rank = ranking(r, "roi_csqmi")
     size = rank == "yes" and r["oavi"][0] > 0 and r["csqmi"][0] > 0 and \
-        1.5 <= r["roi_csqmi"][0] / r["oavi"][0] <= 3.0 and 2.5 <= r["roi_csqmi"][0] / r["csqmi"][0] <= 7.0
+        ROI_VS_OAVI[0] <= r["roi_csqmi"][0] / r["oavi"][0] <= ROI_VS_OAVI[1] and \
+        ROI_VS_CSQMI[0] <= r["roi_csqmi"][0] / r["csqmi"][0] <= ROI_VS_CSQMI[1]
     verdict = "**reproduced**" if size else {"yes": "**direction reproduced, size not**", "no": "not reproduced",
                                              "tie": TIE}[rank]
     rows.append(("ROI-CSQMI explores the ROI twice as fast as OAVI and 4x as fast as CSQMI",
                  roi_text(paper), roi_text(ours), verdict,
                  f"ROI entropy reduction at {ROI_TIME_S:.0f} s relative to H(0); direction if ROI-CSQMI's is largest "
-                 "by more than two standard errors, reproduced if also 1.5-3x OAVI's and 2.5-7x CSQMI's (half to "
-                 "twice the stated excess of 100% and 300%)"))
+                 f"by more than two standard errors, reproduced if also {ROI_VS_OAVI[0]:g}-{ROI_VS_OAVI[1]:g}x OAVI's "
+                 f"and {ROI_VS_CSQMI[0]:g}-{ROI_VS_CSQMI[1]:g}x CSQMI's (half to twice the stated excess of 100% "
+                 "and 300%)"))
     # 3. OAVI reduces the map entropy 75% more than ROI-CSQMI.
     def plus(d):
         return d["map"]["oavi"][0] / d["map"]["roi_csqmi"][0] - 1.0 if d["map"]["roi_csqmi"][0] > 0 else float("inf")
     p = plus(ours)
     more = apart(ours["map"]["oavi"], ours["map"]["roi_csqmi"])
     less = apart(ours["map"]["roi_csqmi"], ours["map"]["oavi"])
-    verdict = ("**reproduced**" if more and 0.375 <= p <= 1.5 else "**direction reproduced, size not**" if more
-               else "not reproduced" if less else TIE)
+    verdict = ("**reproduced**" if more and MAP_EXCESS[0] <= p <= MAP_EXCESS[1]
+               else "**direction reproduced, size not**" if more else "not reproduced" if less else TIE)
     rows.append(("OAVI reduces the map entropy 75% more than ROI-CSQMI",
                  f"+{100 * plus(paper):.0f}% (text: +75%)", f"{100 * p:+.0f}%", verdict,
                  f"reduction OAVI / reduction ROI-CSQMI - 1 at {WINDOW_S:.0f} s; direction if OAVI's reduction is "
-                 "larger by more than two standard errors, reproduced if also in [+37%, +150%] (half to twice 75%)"))
+                 f"larger by more than two standard errors, reproduced if also in [{100 * MAP_EXCESS[0]:+g}%, "
+                 f"{100 * MAP_EXCESS[1]:+g}%] (half to twice 75%)"))
     # 4. ROI-CSQMI stops exploring once it reaches the ROI (the plateau after 50 s).
     def after_text(d):
         return ", ".join(percent(d["after50"], o) for o in OBJECTIVES)

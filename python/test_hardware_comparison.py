@@ -76,6 +76,26 @@ class HardwareComparisonTest(unittest.TestCase):
         self.assertAlmostEqual(m["roi"]["roi_csqmi"][0] / m["roi"]["csqmi"][0], 3.33, delta=0.01)
         self.assertAlmostEqual(m["map"]["oavi"][0] / m["map"]["roi_csqmi"][0] - 1.0, 0.88, delta=0.01)
 
+    def test_size_bands_are_half_to_twice_the_stated_excess(self):
+        # The same rule as report.md's (claims.h: ratio_band, excess_band).
+        self.assertEqual(hc.ROI_VS_OAVI, (1.5, 3.0))
+        self.assertEqual(hc.ROI_VS_CSQMI, (2.5, 7.0))
+        self.assertEqual(hc.MAP_EXCESS, (0.375, 1.5))
+
+    def test_a_size_on_a_band_edge_is_reproduced(self):
+        # H(0) = 1024 bits, so every ratio below is exact. ROI reductions at
+        # 20 s: ROI-CSQMI 75%, OAVI 50% (1.5x, the lower edge), CSQMI 25% (3x);
+        # map reductions at 99 s: ROI-CSQMI 25%, OAVI 34.375% (+37.5%, the
+        # lower edge).
+        roi = {"roi_csqmi": ramp(1024, 256, 12), "oavi": ramp(1024, 512, 20), "csqmi": ramp(1024, 768, 20)}
+        mp = {"csqmi": ramp(1024, 256, 99), "oavi": ramp(1024, 672, 99), "roi_csqmi": ramp(1024, 768, 40)}
+        self.assertEqual(self.verdicts(roi, mp)[1:3], ["**reproduced**"] * 2)
+        # Just past the edges (OAVI's ROI reduction 50.8%: 1.48x; its map
+        # reduction 34.2%: +36.7%) the sizes are missed.
+        roi["oavi"] = ramp(1024, 504, 20)
+        mp["oavi"] = ramp(1024, 674, 99)
+        self.assertEqual(self.verdicts(roi, mp)[1:3], ["**direction reproduced, size not**"] * 2)
+
     def test_a_study_without_every_objective_is_skipped(self):
         with tempfile.TemporaryDirectory() as d:
             with open(os.path.join(d, "curves.csv"), "w") as f:

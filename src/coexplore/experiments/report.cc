@@ -1,7 +1,6 @@
 #include "coexplore/experiments/report.h"
 
 #include <algorithm>
-#include <cmath>
 #include <fmt/format.h>
 #include <map>
 
@@ -9,204 +8,29 @@
 
 namespace coexplore {
 
-const char* to_string(Verdict v) {
-  switch (v) {
-    case Verdict::kReproduced: return "reproduced";
-    case Verdict::kDirectionOnly: return "direction reproduced, size not";
-    case Verdict::kNotReproduced: return "not reproduced";
-    case Verdict::kNotTestable: return "not testable with this study";
-  }
-  return "?";
-}
-
 namespace {
 
-using Table = std::map<std::string, std::map<std::string, const GroupStats*>>;  // env -> objective
-
-Table index(const std::vector<GroupStats>& groups) {
-  Table t;
-  for (const auto& g : groups)
-    if (g.trials > 0) t[g.env][g.objective] = &g;
-  return t;
-}
-
-// Environments holding every listed objective.
-std::vector<std::string> envs_with(const Table& t, std::initializer_list<const char*> objectives) {
-  std::vector<std::string> out;
-  for (const auto& [env, objs] : t) {
-    bool all = true;
-    for (const char* o : objectives) all = all && objs.count(o);
-    if (all) out.push_back(env);
+// The rules table: every threshold a verdict above rests on.
+std::string rules_section(double duration_s) {
+  std::string md =
+      "\n### Rules\n\nValues are taken per environment and averaged over the environments that hold every "
+      "objective a rule names. A band is half to twice the excess the paper states.\n\n"
+      "| rule | quantity | comparison | reproduced if | direction if | why | python/hardware_comparison.py |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (const auto& r : claim_rules()) {
+    const RuleText t = describe(r, duration_s);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", r.id, t.quantity, t.comparison, t.reproduced,
+                      t.direction, r.why, r.hardware);
   }
-  return out;
-}
-
-// ROI entropy reduction (bits) by second `sec` (or the end).
-double roi_reduction_at(const GroupStats& g, int sec) {
-  const size_t k = std::min<size_t>(static_cast<size_t>(sec), g.roi_mean.size() - 1);
-  return g.roi_mean.front() - g.roi_mean[k];
-}
-double map_reduction_at(const GroupStats& g, int sec) {
-  const size_t k = std::min<size_t>(static_cast<size_t>(sec), g.map_mean.size() - 1);
-  return g.map_mean.front() - g.map_mean[k];
-}
-
-double average(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? NAN : s / v.size();
-}
-
-std::string per_env(const std::vector<std::string>& envs, const std::vector<double>& v, const char* fmtspec) {
-  std::string s;
-  for (size_t i = 0; i < envs.size(); ++i) s += fmt::format(fmt::runtime(std::string("{}: ") + fmtspec + "; "), envs[i], v[i]);
-  return s;
+  md += "\nThese rules decide on means alone, where python/hardware_comparison.py counts an order only beyond "
+        "two standard errors of the difference: two of them (roi_csqmi_beats_oavi, csqmi_map_fastest) judge "
+        "whole-curve means, whose standard error the aggregates do not hold (curves.csv has a spread per second, "
+        "not per trial), and one rule for all seven keeps their verdicts comparable. A verdict here can thus rest "
+        "on a difference within the seeds' spread, which the tables below give.\n";
+  return md;
 }
 
 }  // namespace
-
-std::vector<ClaimCheck> check_claims(const std::vector<GroupStats>& groups, double duration_s) {
-  const Table t = index(groups);
-  const int end = static_cast<int>(std::lround(duration_s));
-  const int early = std::min(60, end);
-  std::vector<ClaimCheck> out;
-
-  {  // 1. ROI entropy reduced ~3x faster by ROI-CSQMI and OAVI than by CSQMI.
-    ClaimCheck c{"ROI-CSQMI and OAVI reduce ROI entropy about 3x faster than CSQMI", "about 3x", "", Verdict::kNotTestable,
-                 fmt::format("ratio of ROI entropy reductions at {} s, averaged over environments; reproduced if both in [2, 4.5], direction if both > 1", early)};
-    const auto envs = envs_with(t, {"csqmi", "roi_csqmi", "oavi"});
-    if (!envs.empty()) {
-      std::vector<double> r_roi, r_oavi;
-      for (const auto& e : envs) {
-        const double base = std::max(roi_reduction_at(*t.at(e).at("csqmi"), early), 1e-9);
-        r_roi.push_back(roi_reduction_at(*t.at(e).at("roi_csqmi"), early) / base);
-        r_oavi.push_back(roi_reduction_at(*t.at(e).at("oavi"), early) / base);
-      }
-      const double a = average(r_roi), b = average(r_oavi);
-      c.ours = fmt::format("ROI-CSQMI {:.2f}x, OAVI {:.2f}x ({})", a, b, per_env(envs, r_roi, "{:.2f}x"));
-      c.verdict = (a >= 2 && a <= 4.5 && b >= 2 && b <= 4.5) ? Verdict::kReproduced
-                  : (a > 1 && b > 1)                          ? Verdict::kDirectionOnly
-                                                              : Verdict::kNotReproduced;
-    }
-    out.push_back(c);
-  }
-  {  // 2. ROI-CSQMI slightly beats OAVI on ROI entropy.
-    ClaimCheck c{"ROI-CSQMI slightly outperforms OAVI on ROI entropy", "", "", Verdict::kNotTestable,
-                 "mean ROI entropy over the whole trial (area under the curve / duration), averaged over environments: ROI-CSQMI <= OAVI"};
-    const auto envs = envs_with(t, {"roi_csqmi", "oavi"});
-    if (!envs.empty()) {
-      std::vector<double> a, b;
-      for (const auto& e : envs) {
-        a.push_back(average(t.at(e).at("roi_csqmi")->roi_mean));
-        b.push_back(average(t.at(e).at("oavi")->roi_mean));
-      }
-      c.ours = fmt::format("ROI-CSQMI {:.1f} bits, OAVI {:.1f} bits", average(a), average(b));
-      c.verdict = average(a) <= average(b) ? Verdict::kReproduced : Verdict::kNotReproduced;
-    }
-    out.push_back(c);
-  }
-  {  // 2b. ROI-CSQMI stays in the ROI once inside; OAVI leaves it.
-    ClaimCheck c{"ROI-CSQMI stays in the ROI once inside, OAVI leaves it after enough views", "", "", Verdict::kNotTestable,
-                 "fraction of the time after first entering the human's view frustum spent inside it: ROI-CSQMI > OAVI"};
-    const auto envs = envs_with(t, {"roi_csqmi", "oavi"});
-    if (!envs.empty()) {
-      std::vector<double> a, b;
-      for (const auto& e : envs) {
-        a.push_back(t.at(e).at("roi_csqmi")->time_in_roi_fraction.mean);
-        b.push_back(t.at(e).at("oavi")->time_in_roi_fraction.mean);
-      }
-      c.ours = fmt::format("ROI-CSQMI {:.2f}, OAVI {:.2f}", average(a), average(b));
-      c.verdict = average(a) > average(b) ? Verdict::kReproduced : Verdict::kNotReproduced;
-    }
-    out.push_back(c);
-  }
-  {  // 3. CSQMI reduces total map entropy fastest.
-    // "Fastest" is a rate, so it is judged on the whole curve (its mean over
-    // the trial, as claim 2 judges the ROI curve); the reductions at the end
-    // are shown beside it, and claim 4 judges those.
-    ClaimCheck c{"CSQMI reduces the total map entropy fastest", "", "", Verdict::kNotTestable,
-                 "mean map entropy reduction over the whole trial (area under the curve / duration): CSQMI largest in "
-                 "every environment (direction: on average)"};
-    const auto envs = envs_with(t, {"csqmi", "roi_csqmi", "oavi"});
-    if (!envs.empty()) {
-      int wins = 0;
-      std::vector<double> cs, ro, oa, cs_end, ro_end, oa_end;
-      for (const auto& e : envs) {
-        auto mean_reduction = [&](const char* o) {
-          const GroupStats& g = *t.at(e).at(o);
-          return g.map_mean.front() - average(g.map_mean);
-        };
-        cs.push_back(mean_reduction("csqmi"));
-        ro.push_back(mean_reduction("roi_csqmi"));
-        oa.push_back(mean_reduction("oavi"));
-        cs_end.push_back(map_reduction_at(*t.at(e).at("csqmi"), end));
-        ro_end.push_back(map_reduction_at(*t.at(e).at("roi_csqmi"), end));
-        oa_end.push_back(map_reduction_at(*t.at(e).at("oavi"), end));
-        wins += cs.back() > ro.back() && cs.back() > oa.back();
-      }
-      c.ours = fmt::format(
-          "mean reductions CSQMI {:.0f}, ROI-CSQMI {:.0f}, OAVI {:.0f} bits; CSQMI largest in {}/{} environments "
-          "(at {} s: CSQMI {:.0f}, ROI-CSQMI {:.0f}, OAVI {:.0f})",
-          average(cs), average(ro), average(oa), wins, envs.size(), end, average(cs_end), average(ro_end),
-          average(oa_end));
-      c.verdict = wins == static_cast<int>(envs.size())                  ? Verdict::kReproduced
-                  : (average(cs) > average(ro) && average(cs) > average(oa)) ? Verdict::kDirectionOnly
-                                                                           : Verdict::kNotReproduced;
-    }
-    out.push_back(c);
-  }
-  {  // 4. OAVI reduces map entropy 56% more than ROI-CSQMI.
-    ClaimCheck c{"By the end OAVI has reduced map entropy 56% more than ROI-CSQMI (hardware: 75%)", "+56%", "",
-                 Verdict::kNotTestable,
-                 fmt::format("(reduction OAVI / reduction ROI-CSQMI - 1) at {} s, averaged over environments; reproduced if in [+28%, +112%], direction if > 0", end)};
-    const auto envs = envs_with(t, {"roi_csqmi", "oavi"});
-    if (!envs.empty()) {
-      std::vector<double> r;
-      for (const auto& e : envs) {
-        r.push_back(map_reduction_at(*t.at(e).at("oavi"), end) /
-                        std::max(map_reduction_at(*t.at(e).at("roi_csqmi"), end), 1e-9) - 1.0);
-      }
-      const double a = average(r);
-      c.ours = fmt::format("{:+.0f}% ({})", 100 * a, per_env(envs, r, "{:+.2f}"));
-      c.verdict = (a >= 0.28 && a <= 1.12) ? Verdict::kReproduced : a > 0 ? Verdict::kDirectionOnly : Verdict::kNotReproduced;
-    }
-    out.push_back(c);
-  }
-  {  // 5. OAVI explores the occluded region closest to the human first.
-    ClaimCheck c{"OAVI explores the occluded region closest to the human first", "", "", Verdict::kNotTestable,
-                 "mean distance from the human of the first 100 occluded ROI cells the robot observes: OAVI < ROI-CSQMI"};
-    const auto envs = envs_with(t, {"roi_csqmi", "oavi"});
-    if (!envs.empty()) {
-      std::vector<double> a, b;
-      for (const auto& e : envs) {
-        a.push_back(t.at(e).at("oavi")->early_occluded_distance_m.mean);
-        b.push_back(t.at(e).at("roi_csqmi")->early_occluded_distance_m.mean);
-      }
-      c.ours = fmt::format("OAVI {:.2f} m, ROI-CSQMI {:.2f} m", average(a), average(b));
-      c.verdict = average(a) < average(b) ? Verdict::kReproduced : Verdict::kNotReproduced;
-    }
-    out.push_back(c);
-  }
-  {  // 6. Planning times close across objectives.
-    ClaimCheck c{"Planning times are close across objectives", "CSQMI 27 ms, ROI-CSQMI 22 ms, OAVI 36 ms (robot computer)", "",
-                 Verdict::kNotTestable, "largest / smallest mean planning time over objectives <= 2"};
-    std::map<std::string, std::vector<double>> ms;
-    for (const auto& g : groups)
-      if (g.trials > 0) ms[g.objective].push_back(g.plan_ms.mean);
-    if (ms.size() > 1) {
-      double lo = 1e300, hi = 0;
-      for (const auto& [o, v] : ms) {
-        const double m = average(v);
-        lo = std::min(lo, m);
-        hi = std::max(hi, m);
-        c.ours += fmt::format("{} {:.2f} ms; ", o, m);
-      }
-      c.verdict = hi <= 2 * lo ? Verdict::kReproduced : Verdict::kNotReproduced;
-    }
-    out.push_back(c);
-  }
-  return out;
-}
 
 void write_report(const std::filesystem::path& dir, const StudyPlan& plan, const std::vector<GroupStats>& groups,
                   const std::vector<ClaimCheck>& claims, size_t trials_found, const std::string& note) {
@@ -217,8 +41,9 @@ void write_report(const std::filesystem::path& dir, const StudyPlan& plan, const
   if (!note.empty()) md += note + "\n\n";
   md += "## The paper's claims beside ours\n\n| claim | paper | ours | verdict | rule |\n|---|---|---|---|---|\n";
   for (const auto& c : claims) {
-    md += fmt::format("| {} | {} | {} | **{}** | {} |\n", c.claim, c.paper, c.ours, to_string(c.verdict), c.rule);
+    md += fmt::format("| {} | {} | {} | **{}** | {} |\n", c.claim, c.paper, c.ours, to_string(c.verdict), c.id);
   }
+  md += rules_section(plan.duration_s);
   md += "\n## Per environment\n\nEntropies in bits, mean ± std over seeds.\n\n";
   for (const auto& env : plan.environments) {
     md += fmt::format("### {}\n\n![entropy](fig_entropy_{}.png)\n\n", env, env);
