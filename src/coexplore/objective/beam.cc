@@ -14,7 +14,7 @@
 
 namespace coexplore {
 
-using detail::ExpTableFine;
+using detail::ExpTable;
 
 namespace {
 
@@ -29,10 +29,10 @@ struct BandConstants {
   double cscale, x_max, cut;
   const double* table;
   BandConstants(double inv4s2, double cut_)
-      : cscale(inv4s2 * ExpTableFine::kPerUnit),
-        x_max(ExpTableFine::kMax * ExpTableFine::kPerUnit),
+      : cscale(inv4s2 * ExpTable::kPerUnit),
+        x_max(ExpTable::kMax * ExpTable::kPerUnit),
         cut(cut_),
-        table(detail::kExpTableFine.t) {}
+        table(detail::kExpTable.t) {}
 };
 
 // The three sums of the CSQMI formula: S1 = sum v, S2 = sum p_j p_l K and
@@ -270,7 +270,7 @@ double csqmi_finish(CsqmiBeam beam, double max_range, double sigma, double band_
   // K relative to K(0) because K(0) cancels between the three terms; so does
   // Q_all (w = Q_all v): I = log2(S1 * Qall * S2 / S3^2) = log2(sum v * S2 / S3'^2).
   const double inv4s2 = 1.0 / (4.0 * sigma * sigma);
-  if (band_sigmas * band_sigmas * 0.25 < ExpTableFine::kMax) {  // band < 8 sigma: argument < 16
+  if (band_sigmas * band_sigmas * 0.25 < ExpTable::kMax) {  // band < 8 sigma: argument < 16
     const CsqmiSums sums = band_sums(p, v, mu, n, inv4s2, band_sigmas * sigma);
     return std::log2(sums.s1 * sums.s2 / (sums.s3 * sums.s3));
   }

@@ -127,15 +127,4 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   return a + ab * v + ac * w;
 }
 
-double brute_force_distance(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d q =
-        closest_point_on_triangle(p, mesh.vertices[t[0]].cast<double>(), mesh.vertices[t[1]].cast<double>(),
-                                  mesh.vertices[t[2]].cast<double>());
-    best = std::min(best, (q - p).norm());
-  }
-  return best;
-}
-
 }  // namespace coexplore

@@ -38,8 +38,4 @@ struct TriangleMesh {
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                           const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
-/// Euclidean distance from p to the closest triangle, by checking every
-/// triangle: the brute-force reference for the BVH query.
-double brute_force_distance(const TriangleMesh& mesh, const Eigen::Vector3d& p);
-
 }  // namespace coexplore

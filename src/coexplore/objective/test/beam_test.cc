@@ -119,24 +119,20 @@ TEST(BeamCsqmi, HandComputedSingleUnknownCellFarFromMaxRange) {
 }
 
 TEST(FastExp, MatchesTheLibraryExp) {
-  double worst = 0, worst_small = 0;
+  double worst = 0;
   for (double x = 0; x <= 700; x += 0.0137) {
     worst = std::max(worst, std::fabs(detail::exp_neg(x) / std::exp(-x) - 1));
-    if (x < detail::ExpTable::kMax) {
-      worst_small = std::max(worst_small, std::fabs(detail::exp_neg_small(x) / std::exp(-x) - 1));
-    }
   }
   EXPECT_LT(worst, 1e-14);
-  EXPECT_LT(worst_small, 1e-14);
   // The band loop's cheaper kernel: documented bound 1e-11 relative.
   double worst_band = 0;
-  for (double x = 0; x < detail::ExpTableFine::kMax; x += 0.000731) {
+  for (double x = 0; x < detail::ExpTable::kMax; x += 0.000731) {
     worst_band = std::max(worst_band, std::fabs(detail::exp_neg_band(x) / std::exp(-x) - 1));
   }
   EXPECT_LT(worst_band, 1e-11);
 }
 
-// The banded formula of method.md written plainly: every pair with |mu_l - mu_j|
+// The banded formula of METHOD.md §4.3 written plainly: every pair with |mu_l - mu_j|
 // <= band * sigma, library exp, no reassociation.
 double plain_banded_csqmi(const std::vector<double>& o, const std::vector<double>& mu_in, double max_range,
                           double sigma, double band) {
@@ -260,7 +256,7 @@ TEST(FastExp, BandKernelIsExactToRounding) {
   // The 64-per-unit table with a degree-5 factor: truncation below 4e-16, so
   // the error is rounding (a few ulp) over the whole table range.
   double worst = 0;
-  for (double x = 0; x <= detail::ExpTableFine::kMax; x += 0.000317) {
+  for (double x = 0; x <= detail::ExpTable::kMax; x += 0.000317) {
     worst = std::max(worst, std::fabs(detail::exp_neg_band(x) / std::exp(-x) - 1));
   }
   RecordProperty("band_kernel_max_rel_error", std::to_string(worst));

@@ -8,6 +8,8 @@
 #include <thread>
 #include <vector>
 
+#include "coexplore/sim/test/mesh_reference.h"
+
 namespace coexplore {
 namespace {
 
@@ -88,7 +90,7 @@ TEST(RayScene, DistanceMatchesBruteForce) {
   const RayScene scene(m);
   for (int i = 0; i < 500; ++i) {
     const Eigen::Vector3d p(u(rng), u(rng), u(rng));
-    const double ref = brute_force_distance(m, p);
+    const double ref = testing::brute_force_distance(m, p);
     EXPECT_NEAR(scene.distance(p, 100.0), ref, 1e-12);
     const double cap = 0.5;
     const double capped = scene.distance(p, cap);
