@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# How the paper's claims depend on the primitive duration T, which neither the
-# paper nor method.md fixes (we chose 2 s). Runs the paper's study once per T
+# How the paper's claims depend on the primitive duration T, which the paper
+# does not give (ours is 2 s, METHOD.md §7). Runs the paper's study once per T
 # with fewer seeds, then tabulates the claims side by side.
 #
 #   bash scripts/sweep_primitive_duration.sh OUT [SEEDS] [T ...]

@@ -98,7 +98,7 @@ struct VectorLanes {
     const f64x4 r = x - (y - detail::kRoundMagic);
     // Estrin's scheme (exp_neg_band's polynomial, same grouping): the kernel's
     // critical path is this polynomial, and Horner's five dependent
-    // multiply-subtracts were twice as long as the table load beside it.
+    // multiply-subtracts would make it twice as long as the table load beside it.
     const f64x4 r2 = r * r;
     const f64x4 poly = (1.0 - r * detail::kBandC1) +
                        r2 * ((detail::kBandC2 - r * detail::kBandC3) + r2 * (detail::kBandC4 - r * detail::kBandC5));
@@ -129,8 +129,8 @@ struct VectorLanes {
 };
 
 #if defined(__SSE2__)
-// The same four lanes as two SSE2 halves (GCC's own lowering of VectorLanes to
-// SSE2 went through memory and was twice as slow).
+// The same four lanes as two SSE2 halves: GCC's own lowering of VectorLanes to
+// SSE2 goes through memory and runs at half the speed.
 struct Sse2Lanes {
   struct Sums {
     __m128d a[2], b[2];

@@ -1,6 +1,6 @@
 #pragma once
-// Per-beam information formulas: CSQMI (Charrow et al. 2015, method.md
-// section 4) and the OAVI terms (paper section III-C). A beam is the ordered
+// Per-beam information formulas: CSQMI (Charrow et al. 2015, METHOD.md
+// §4.2-4.3) and the OAVI terms (paper section III-C, METHOD.md §6). A beam is the ordered
 // list of cells a ray traverses, each with its occupancy probability o_i and
 // its distance mu_i from the sensor along the ray (increasing).
 
@@ -67,14 +67,14 @@ inline CsqmiBeam csqmi_begin(CsqmiScratch& scratch, size_t max_cells) {
   return b;
 }
 
-/// CSQMI of the beam in bits (method.md section 4, see beam_csqmi); adds the
+/// CSQMI of the beam in bits (METHOD.md §4.2, see beam_csqmi); adds the
 /// no-hit event e_0 at max_range (to the scratch arrays). An empty beam is 0.
 /// The beam is taken by value so that the caller's beam never has its address
 /// taken and its running products stay in registers while cells are added.
 double csqmi_finish(CsqmiBeam beam, double max_range, double sigma, double band_sigmas);
 
-/// CSQMI of one beam in bits, exactly the three-term formula of method.md
-/// section 4 (events e_1..e_C and e_0 at mu_0 = max_range, kernel K of variance
+/// CSQMI of one beam in bits, exactly the three-term formula of METHOD.md
+/// §4.2 (events e_1..e_C and e_0 at mu_0 = max_range, kernel K of variance
 /// 2 sigma^2). With band_sigmas finite, K is taken as 0 for |x| > band_sigmas *
 /// sigma (cost O(C * band)); +infinity evaluates every pair. An empty beam is 0.
 /// Requires mu sorted ascending and <= max_range, o in [0, 1].

@@ -29,7 +29,7 @@ struct PlannerConfig {
   double mapping_rate_hz = 10.0;   ///< Hz; depth frames integrated per second (used by the simulator)
   /// A forward primitive is informative only when its score exceeds this.
   double min_informative_score = 0.0;
-  /// method.md keeps the turn/hover fallbacks for "nothing forward is
+  /// METHOD.md §8.2 keeps the turn/hover fallbacks for "nothing forward is
   /// feasible"; with nothing informative in reach the robot keeps flying,
   /// back toward the region the human asked about.
   UninformativePolicy when_uninformative = UninformativePolicy::kTowardRoi;

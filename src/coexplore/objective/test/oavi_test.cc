@@ -1,4 +1,4 @@
-// OAVI on hand-computed rays (paper section III-C, method.md section 4).
+// OAVI on hand-computed rays (paper section III-C, METHOD.md §6).
 #include <gtest/gtest.h>
 
 #include <cmath>
