@@ -14,7 +14,7 @@
 
 namespace coexplore {
 
-using detail::ExpTableFine;
+using detail::ExpTable;
 
 namespace {
 
@@ -29,10 +29,10 @@ struct BandConstants {
   double cscale, x_max, cut;
   const double* table;
   BandConstants(double inv4s2, double cut_)
-      : cscale(inv4s2 * ExpTableFine::kPerUnit),
-        x_max(ExpTableFine::kMax * ExpTableFine::kPerUnit),
+      : cscale(inv4s2 * ExpTable::kPerUnit),
+        x_max(ExpTable::kMax * ExpTable::kPerUnit),
         cut(cut_),
-        table(detail::kExpTableFine.t) {}
+        table(detail::kExpTable.t) {}
 };
 
 // The three sums of the CSQMI formula: S1 = sum v, S2 = sum p_j p_l K and
@@ -98,7 +98,7 @@ struct VectorLanes {
     const f64x4 r = x - (y - detail::kRoundMagic);
     // Estrin's scheme (exp_neg_band's polynomial, same grouping): the kernel's
     // critical path is this polynomial, and Horner's five dependent
-    // multiply-subtracts were twice as long as the table load beside it.
+    // multiply-subtracts would make it twice as long as the table load beside it.
     const f64x4 r2 = r * r;
     const f64x4 poly = (1.0 - r * detail::kBandC1) +
                        r2 * ((detail::kBandC2 - r * detail::kBandC3) + r2 * (detail::kBandC4 - r * detail::kBandC5));
@@ -129,8 +129,8 @@ struct VectorLanes {
 };
 
 #if defined(__SSE2__)
-// The same four lanes as two SSE2 halves (GCC's own lowering of VectorLanes to
-// SSE2 went through memory and was twice as slow).
+// The same four lanes as two SSE2 halves: GCC's own lowering of VectorLanes to
+// SSE2 goes through memory and runs at half the speed.
 struct Sse2Lanes {
   struct Sums {
     __m128d a[2], b[2];
@@ -270,7 +270,7 @@ double csqmi_finish(CsqmiBeam beam, double max_range, double sigma, double band_
   // K relative to K(0) because K(0) cancels between the three terms; so does
   // Q_all (w = Q_all v): I = log2(S1 * Qall * S2 / S3^2) = log2(sum v * S2 / S3'^2).
   const double inv4s2 = 1.0 / (4.0 * sigma * sigma);
-  if (band_sigmas * band_sigmas * 0.25 < ExpTableFine::kMax) {  // band < 8 sigma: argument < 16
+  if (band_sigmas * band_sigmas * 0.25 < ExpTable::kMax) {  // band < 8 sigma: argument < 16
     const CsqmiSums sums = band_sums(p, v, mu, n, inv4s2, band_sigmas * sigma);
     return std::log2(sums.s1 * sums.s2 / (sums.s3 * sums.s3));
   }
