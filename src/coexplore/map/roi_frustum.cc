@@ -86,25 +86,6 @@ bool RoiFrustum::contains(const Eigen::Vector3d& p) const {
   return in_tetrahedron(v_[0], v_[1], v_[2], v_[3], p) || in_tetrahedron(v_[0], v_[1], v_[3], v_[4], p);
 }
 
-bool RoiFrustum::contains_halfspaces(const Eigen::Vector3d& p) const {
-  if (planar_) {
-    const Eigen::Vector2d a = v_[0].head<2>(), l = v_[1].head<2>(), r = v_[2].head<2>(),
-                          q = p.head<2>();
-    return in_triangle(a, l, r, q);  // the wedge is convex: one triangle
-  }
-  // Four side planes through the apex and the far plane; the centroid is inside.
-  const Eigen::Vector3d centroid = (v_[0] + v_[1] + v_[2] + v_[3] + v_[4]) / 5.0;
-  auto same_side = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    const double ref = n.dot(centroid - a);
-    const double tol = kEps * n.norm() * (v_[1] - v_[0]).norm();
-    return n.dot(p - a) * (ref > 0 ? 1 : -1) >= -tol;
-  };
-  return same_side(v_[0], v_[1], v_[2]) && same_side(v_[0], v_[2], v_[3]) &&
-         same_side(v_[0], v_[3], v_[4]) && same_side(v_[0], v_[4], v_[1]) &&
-         same_side(v_[1], v_[2], v_[3]);
-}
-
 double RoiFrustum::measure() const {
   if (planar_) {
     return 0.5 * std::fabs(orient2(v_[0].head<2>(), v_[1].head<2>(), v_[2].head<2>()));

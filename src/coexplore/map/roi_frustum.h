@@ -30,8 +30,6 @@ class RoiFrustum {
   /// Inside the union of the two tetrahedra (apex,1,2,3) and (apex,1,3,4) — or,
   /// in 2D, the two triangles split on the optical axis. Boundary inclusive.
   bool contains(const Eigen::Vector3d& p) const;
-  /// The same region tested as the intersection of the pyramid's half-spaces.
-  bool contains_halfspaces(const Eigen::Vector3d& p) const;
   /// Volume (3D) or area (2D) of the region.
   double measure() const;
   Eigen::AlignedBox3d bounds() const;

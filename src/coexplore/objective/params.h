@@ -1,6 +1,6 @@
 #pragma once
-// Parameters shared by the information objectives (paper Table I and
-// method.md section 4), their validation and their strict YAML section.
+// Parameters shared by the information objectives (paper Table I,
+// METHOD.md §4-§6), their validation and their strict YAML section.
 
 #include <string>
 #include <string_view>

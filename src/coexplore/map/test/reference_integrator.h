@@ -1,5 +1,5 @@
 #pragma once
-// A deliberately naive scan integration written straight from method.md and
+// A deliberately naive scan integration written straight from METHOD.md §1.2 and §3 and
 // OctoMap's computeUpdate (sets of free and occupied cells, occupied removes
 // free), used as the oracle for ScanIntegrator. Test-only.
 

@@ -1,6 +1,7 @@
 // The ROI pyramid: analytic volume, the two-tetrahedra test against the
 // half-space test, and which cells mark_roi marks.
 #include "coexplore/map/roi_frustum.h"
+#include "coexplore/map/test/roi_reference.h"
 
 #include <gtest/gtest.h>
 
@@ -99,7 +100,7 @@ TEST(RoiFrustum, TwoTetrahedraEqualHalfspaces) {
           const double s = (u(rng) + 1) / 2, t = (u(rng) + 1) / 2;
           q = f.vertices()[0] + s * (f.vertices()[1] + t * (f.vertices()[3] - f.vertices()[1]) - f.vertices()[0]);
         }
-        const bool a = f.contains(q), h = f.contains_halfspaces(q);
+        const bool a = f.contains(q), h = testing::contains_by_halfspaces(f, q);
         inside += a;
         mismatch += a != h;
       }
