@@ -58,13 +58,31 @@ string(REPLACE "human_cloud.ply" "broken.ply" broken "${human}")
 file(WRITE ${WORK}/broken_human.yaml "${broken}")
 file(WRITE ${WORK}/broken.ply "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n")
 
+string(REPLACE "max_range: 5.0" "max_range: far" wrong_type "${config}")
+file(WRITE ${WORK}/wrong_type.yaml "${wrong_type}")
+string(REPLACE "camera: d455\n  min_range: 0.1\n  max_range: 5.0" "camera: [d455]\n  min_range: 0.1\n  max_range: 5.0"
+       camera_list "${config}")
+file(WRITE ${WORK}/camera_list.yaml "${camera_list}")
+string(REPLACE "max: [10.5, 6.0, 3.9]" "max: [10.5, 6.0, 3.9" syntax "${config}")
+file(WRITE ${WORK}/syntax.yaml "${syntax}")
+
+# Every config mistake reads FILE:LINE: section.key: problem.
 set(ok_config --config ${scene}/config.yaml)
 set(ok_human --human ${scene}/human.yaml)
 expect_failure(missing_config "nothere.yaml: no such file" --config ${WORK}/nothere.yaml ${ok_human})
-expect_failure(zero_res "grid.resolution: must be a positive number" --config ${WORK}/zero_res.yaml ${ok_human})
-expect_failure(inverted "must be below max" --config ${WORK}/inverted.yaml ${ok_human})
-expect_failure(unknown_key "unknown key 'max_rnage' in section 'robot'" --config ${WORK}/unknown_key.yaml ${ok_human})
-expect_failure(zero_q "zero norm" ${ok_config} --human ${WORK}/zero_q.yaml)
+expect_failure(zero_res "zero_res.yaml:6: grid.resolution: must be a positive number, got 0"
+               --config ${WORK}/zero_res.yaml ${ok_human})
+expect_failure(inverted "inverted.yaml:3: grid: min -1.5 must be below max -2 on axis x"
+               --config ${WORK}/inverted.yaml ${ok_human})
+expect_failure(unknown_key "unknown_key.yaml:22: robot.max_rnage: unknown key"
+               --config ${WORK}/unknown_key.yaml ${ok_human})
+expect_failure(wrong_type "wrong_type.yaml:18: robot.max_range: expected a number, got 'far'"
+               --config ${WORK}/wrong_type.yaml ${ok_human})
+expect_failure(camera_list "camera_list.yaml:16: robot.camera: expected a camera model"
+               --config ${WORK}/camera_list.yaml ${ok_human})
+expect_failure(syntax "syntax.yaml:[0-9]+: YAML syntax error: " --config ${WORK}/syntax.yaml ${ok_human})
+expect_failure(zero_q "zero_q.yaml:5: pose.orientation: quaternion .* has zero norm"
+               ${ok_config} --human ${WORK}/zero_q.yaml)
 expect_failure(truncated "broken.ply: truncated" ${ok_config} --human ${WORK}/broken_human.yaml)
 expect_failure(role "given as the human observation" ${ok_config} --human ${scene}/robot.yaml)
 message(STATUS "coexplore map: example and bad-input checks passed")

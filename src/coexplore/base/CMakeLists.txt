@@ -2,6 +2,6 @@
 # coexplore's concepts: the four-lane SIMD switch, strict YAML config reading
 # with one error format, atomic output files, and whole-file parsing helpers.
 coexplore_layer(base
-  SOURCES simd.cc yaml_util.cc atomic_file.cc parse_util.cc
+  SOURCES simd.cc config_file.cc atomic_file.cc parse_util.cc
   DEPS Eigen3::Eigen yaml-cpp fmt::fmt)
-coexplore_layer_tests(base SOURCES test/simd_test.cc test/atomic_file_test.cc)
+coexplore_layer_tests(base SOURCES test/simd_test.cc test/atomic_file_test.cc test/config_file_test.cc)

@@ -3,7 +3,6 @@
 // writes the CSVs atomically and renders the PNGs with python/heatmap_figures.py.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <memory>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "coexplore/base/atomic_file.h"
+#include "coexplore/base/config_file.h"
 #include "coexplore/cli/figures.h"
 #include "coexplore/experiments/heatmap2d.h"
 
@@ -37,8 +37,11 @@ fs::path find_plot_script(const HeatmapOptions& o) {
 }
 
 void run_heatmap(const HeatmapOptions& o) {
-  const Heatmap2DParams params =
-      o.config.empty() ? parse_heatmap2d_params(YAML::Node()) : parse_heatmap2d_params(YAML::LoadFile(o.config));
+  Heatmap2DParams params;
+  if (!o.config.empty()) {
+    ConfigFile file(o.config);
+    params = parse_heatmap2d_params(file);
+  }
   const Heatmap2D h = compute_heatmap2d(params);
   const fs::path dir(o.out);
   fs::create_directories(dir);

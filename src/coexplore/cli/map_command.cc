@@ -10,7 +10,7 @@
 #include "coexplore/io/config.h"
 #include "coexplore/experiments/map_fusion.h"
 #include "coexplore/io/observation.h"
-#include "coexplore/base/yaml_util.h"
+#include "coexplore/base/config_file.h"
 
 namespace coexplore::cli {
 namespace {

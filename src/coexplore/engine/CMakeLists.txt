@@ -3,4 +3,4 @@
 coexplore_layer(engine
   SOURCES explorer_config.cc explorer.cc
   DEPS coexplore_planning coexplore_objective coexplore_io coexplore_map nlohmann_json::nlohmann_json fmt::fmt)
-coexplore_layer_tests(engine SOURCES test/explorer_test.cc)
+coexplore_layer_tests(engine SOURCES test/explorer_test.cc test/explorer_config_test.cc)

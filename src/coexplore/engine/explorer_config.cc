@@ -15,22 +15,17 @@ void ExplorerConfig::validate() const {
 ExplorerConfig parse_explorer_config(ConfigFile& file) {
   ExplorerConfig c;
   c.map = parse_map_config(file);
-  with_file_context(file.path(), [&] {
-    ObjectiveParams defaults = c.objective;
-    defaults.max_range = c.map.robot.camera.max_range();  // the robot's range unless the section says otherwise
-    c.objective = parse_objective_params(file.section("objective"), defaults);
-    const YAML::Node planning = file.section("planning");
-    if (!planning.IsNull()) c.planner = planner_config_from_yaml(planning);
-    c.validate();
-  });
+  ObjectiveParams defaults = c.objective;
+  defaults.max_range = c.map.robot.camera.max_range();  // the robot's range unless the section says otherwise
+  c.objective = parse_objective_params(file.section("objective"), defaults);
+  const ConfigSection planning = file.section("planning");
+  if (planning.present()) c.planner = planner_config_from_yaml(planning);
+  file.top_level().checked([&] { c.validate(); });
   return c;
 }
 
 ExplorerConfig load_explorer_config(const std::filesystem::path& path) {
-  ConfigFile file(path);
-  ExplorerConfig c = parse_explorer_config(file);
-  file.finish();
-  return c;
+  return load_config_file(path, parse_explorer_config);
 }
 
 }  // namespace coexplore

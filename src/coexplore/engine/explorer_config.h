@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-#include "coexplore/base/yaml_util.h"
+#include "coexplore/base/config_file.h"
 #include "coexplore/io/config.h"
 #include "coexplore/objective/params.h"
 #include "coexplore/planning/planner.h"

@@ -2,11 +2,12 @@
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
-#include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "coexplore/base/config_file.h"
 #include "coexplore/map/roi_frustum.h"
 #include "coexplore/map/scan_integrator.h"
 #include "coexplore/map/voxel_traversal.h"
@@ -124,79 +125,31 @@ Heatmap2D compute_heatmap2d(const Heatmap2DParams& params) {
   return h;
 }
 
-namespace {
-
-[[noreturn]] void bad_value(const std::string& key, const YAML::Node& v, const char* expected) {
-  throw std::invalid_argument(fmt::format("heatmap.{}: expected {}, got '{}'", key, expected,
-                                          v.IsScalar() ? v.Scalar() : std::string("<non-scalar>")));
-}
-
-template <class T>
-T as(const YAML::Node& v, const std::string& key, const char* expected) {
-  try {
-    return v.as<T>();
-  } catch (const YAML::Exception&) {
-    bad_value(key, v, expected);
-  }
-}
-
-template <size_t N>
-std::array<int, N> int_list(const YAML::Node& v, const std::string& key) {
-  if (!v.IsSequence() || v.size() != N) {
-    throw std::invalid_argument(fmt::format("heatmap.{}: expected a list of {} integers", key, N));
-  }
-  std::array<int, N> a{};
-  for (size_t i = 0; i < N; ++i) a[i] = as<int>(v[i], key, "an integer");
-  return a;
-}
-
-}  // namespace
-
-Heatmap2DParams parse_heatmap2d_params(const YAML::Node& root) {
+Heatmap2DParams parse_heatmap2d_params(ConfigFile& file) {
   Heatmap2DParams p;
-  if (!root.IsDefined() || root.IsNull()) {
-    p.validate();
-    return p;
+  const ConfigSection s = file.section("heatmap");
+  s.check_keys({"cells", "resolution", "human_cell", "human_range", "human_downsample", "human_fov_fraction",
+                "obstacle", "human_p_hit", "human_p_miss", "human_p_min", "human_p_max"});
+  p.cells = s.get("cells", p.cells);
+  p.resolution = s.get("resolution", p.resolution);
+  if (s.has("human_cell")) {
+    const std::vector<int> c = s.list<int>("human_cell", 2);
+    p.human_cell = {c[0], c[1]};
   }
-  if (!root.IsMap()) throw std::invalid_argument("heatmap config must be a map with 'heatmap' and 'objective' sections");
-  for (const auto& kv : root) {
-    const std::string top = kv.first.as<std::string>();
-    if (top == "objective") {
-      p.objective = parse_objective_params(kv.second, p.objective);
-    } else if (top == "heatmap") {
-      const YAML::Node& s = kv.second;
-      if (s.IsNull()) continue;
-      if (!s.IsMap()) throw std::invalid_argument("heatmap section must be a map");
-      for (const auto& e : s) {
-        const std::string key = e.first.as<std::string>();
-        const YAML::Node& v = e.second;
-        if (key == "cells") p.cells = as<int>(v, key, "an integer");
-        else if (key == "resolution") p.resolution = as<double>(v, key, "a number");
-        else if (key == "human_cell") {
-          const auto a = int_list<2>(v, key);
-          p.human_cell = {a[0], a[1]};
-        } else if (key == "human_range") p.human_range = as<double>(v, key, "a number");
-        else if (key == "human_downsample") p.human_downsample = as<int>(v, key, "an integer");
-        else if (key == "human_fov_fraction") p.human_fov_fraction = as<double>(v, key, "a number");
-        else if (key == "obstacle") p.obstacle = int_list<4>(v, key);
-        else if (key == "human_p_hit") p.human_model.p_hit = as<double>(v, key, "a number");
-        else if (key == "human_p_miss") p.human_model.p_miss = as<double>(v, key, "a number");
-        else if (key == "human_p_min") p.human_model.p_min = as<double>(v, key, "a number");
-        else if (key == "human_p_max") p.human_model.p_max = as<double>(v, key, "a number");
-        else {
-          throw std::invalid_argument(fmt::format(
-              "unknown key 'heatmap.{}' (allowed: cells, resolution, human_cell, human_range, "
-              "human_downsample, human_fov_fraction, obstacle, human_p_hit, human_p_miss, human_p_min, "
-              "human_p_max)",
-              key));
-        }
-      }
-    } else {
-      throw std::invalid_argument(
-          fmt::format("unknown section '{}' in heatmap config (allowed: heatmap, objective)", top));
-    }
+  p.human_range = s.get("human_range", p.human_range);
+  p.human_downsample = s.get("human_downsample", p.human_downsample);
+  p.human_fov_fraction = s.get("human_fov_fraction", p.human_fov_fraction);
+  if (s.has("obstacle")) {
+    const std::vector<int> o = s.list<int>("obstacle", 4);
+    std::copy(o.begin(), o.end(), p.obstacle.begin());
   }
-  p.validate();
+  p.human_model.p_hit = s.get("human_p_hit", p.human_model.p_hit);
+  p.human_model.p_miss = s.get("human_p_miss", p.human_model.p_miss);
+  p.human_model.p_min = s.get("human_p_min", p.human_model.p_min);
+  p.human_model.p_max = s.get("human_p_max", p.human_model.p_max);
+  p.objective = parse_objective_params(file.section("objective"), p.objective);
+  file.finish();
+  s.checked([&] { p.validate(); });
   return p;
 }
 

@@ -15,11 +15,9 @@
 #include "coexplore/map/occupancy_model.h"
 #include "coexplore/objective/params.h"
 
-namespace YAML {
-class Node;
-}
-
 namespace coexplore {
+
+class ConfigFile;
 
 /// The scene and sensors of the example. Cells are indexed (x, y) = (column, row),
 /// 0..cells-1; the grid spans [0, cells * resolution)^2 metres.
@@ -76,12 +74,13 @@ struct Heatmap2D {
 /// evaluates all objectives in parallel (deterministic for any thread count).
 Heatmap2D compute_heatmap2d(const Heatmap2DParams& params);
 
-/// Reads a config whose root may hold a `heatmap` section (keys: cells,
+/// Reads a config that may hold a `heatmap` section (keys: cells,
 /// resolution, human_cell [x, y], human_range, human_downsample,
 /// human_fov_fraction, obstacle [x0, y0, x1, y1], human_p_hit, human_p_miss,
 /// human_p_min, human_p_max) and an `objective` section
-/// (parse_objective_params). Unknown keys throw std::invalid_argument naming them.
-Heatmap2DParams parse_heatmap2d_params(const YAML::Node& root);
+/// (parse_objective_params), and nothing else; the result is validated.
+/// Unknown keys throw a ConfigError naming them.
+Heatmap2DParams parse_heatmap2d_params(ConfigFile& file);
 
 /// The output files (name, contents): map.csv, environment.csv (1 = occupied
 /// in the true scene, 0 = free), roi_mask.csv (1 = roi

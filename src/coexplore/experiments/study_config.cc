@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "coexplore/base/yaml_util.h"
+#include "coexplore/base/config_file.h"
 #include "coexplore/planning/planning_yaml.h"
 #include "coexplore/sim/world.h"
 
@@ -36,65 +36,49 @@ StudyConfig default_study_config() {
 StudyConfig load_study_config(const std::filesystem::path& path) {
   ConfigFile file(path);
   StudyConfig c = default_study_config();
-  const YAML::Node preset_node = file.section("preset");
-  std::string preset = "paper_sim";
-  if (preset_node && !preset_node.IsNull()) {
-    const std::string name = yaml_as<std::string>(preset_node, "", "preset");
-    preset = name;
-    if (name == "paper_hw") {
-      c.trial = TrialConfig::PaperHw();
-      c.plan.environments = {"arena"};
-      c.plan.seeds = 1;
-      c.plan.duration_s = c.trial.duration_s;
-    } else if (name != "paper_sim") {
-      throw std::invalid_argument(
-          fmt::format("{}: unknown preset '{}' (expected paper_sim or paper_hw)", path.string(), name));
-    }
+  const std::string preset = file.top_level().one_of("preset", "paper_sim", {"paper_sim", "paper_hw"});
+  file.allow("preset");
+  if (preset == "paper_hw") {
+    c.trial = TrialConfig::PaperHw();
+    c.plan.environments = {"arena"};
+    c.plan.seeds = 1;
+    c.plan.duration_s = c.trial.duration_s;
   }
-  try {
-    const YAML::Node study = file.section("study");
-    check_keys(study, "study", {"environments", "objectives", "seeds", "first_seed", "duration_s"});
-    c.plan.environments = get_or(study, "study", "environments", c.plan.environments);
-    c.plan.objectives = get_or(study, "study", "objectives", c.plan.objectives);
-    c.plan.seeds = get_or(study, "study", "seeds", c.plan.seeds);
-    c.plan.first_seed = get_or(study, "study", "first_seed", c.plan.first_seed);
-    c.plan.duration_s = get_or(study, "study", "duration_s", c.plan.duration_s);
-    c.plan.validate();
+
+  const ConfigSection study = file.section("study");
+  study.check_keys({"environments", "objectives", "seeds", "first_seed", "duration_s"});
+  c.plan.environments = study.get("environments", c.plan.environments);
+  c.plan.objectives = study.get("objectives", c.plan.objectives);
+  c.plan.seeds = study.get("seeds", c.plan.seeds);
+  c.plan.first_seed = study.get("first_seed", c.plan.first_seed);
+  c.plan.duration_s = study.get("duration_s", c.plan.duration_s);
+  study.checked([&] { c.plan.validate(); });
+  study.child("objectives").checked([&] {
     for (const auto& o : c.plan.objectives) check_objective_name(o);
-    c.trial.duration_s = c.plan.duration_s;
+  });
+  c.trial.duration_s = c.plan.duration_s;
 
-    const YAML::Node trial = file.section("trial");
-    check_keys(trial, "trial", {"resolution", "start_clearance", "robot_extra_downsample",
-                                "robot_noise_stddev", "human_noise_stddev", "always_update_distance"});
-    c.trial.resolution = get_or(trial, "trial", "resolution", c.trial.resolution);
-    c.trial.start_clearance = get_or(trial, "trial", "start_clearance", c.trial.start_clearance);
-    c.trial.always_update_distance =
-        get_or(trial, "trial", "always_update_distance", c.trial.always_update_distance);
-    c.trial.robot_sim.extra_downsample =
-        get_or(trial, "trial", "robot_extra_downsample", c.trial.robot_sim.extra_downsample);
-    c.trial.robot_sim.noise_stddev = get_or(trial, "trial", "robot_noise_stddev", c.trial.robot_sim.noise_stddev);
-    c.trial.human_sim.noise_stddev = get_or(trial, "trial", "human_noise_stddev", c.trial.human_sim.noise_stddev);
+  const ConfigSection trial = file.section("trial");
+  trial.check_keys({"resolution", "start_clearance", "robot_extra_downsample", "robot_noise_stddev",
+                    "human_noise_stddev", "always_update_distance"});
+  c.trial.resolution = trial.get("resolution", c.trial.resolution);
+  c.trial.start_clearance = trial.get("start_clearance", c.trial.start_clearance);
+  c.trial.always_update_distance = trial.get("always_update_distance", c.trial.always_update_distance);
+  c.trial.robot_sim.extra_downsample = trial.get("robot_extra_downsample", c.trial.robot_sim.extra_downsample);
+  c.trial.robot_sim.noise_stddev = trial.get("robot_noise_stddev", c.trial.robot_sim.noise_stddev);
+  c.trial.human_sim.noise_stddev = trial.get("human_noise_stddev", c.trial.human_sim.noise_stddev);
 
-    c.trial.robot = parse_sensor_section(file.section("robot"), "robot", c.trial.robot);
-    c.trial.human = parse_human_section(file.section("human"), "human", c.trial.human);
-    c.trial.robot_sim.no_return = c.trial.robot.no_return;
-    c.trial.human_sim.no_return = c.trial.human.no_return;
-    ObjectiveParams obj_defaults = c.trial.objective;
-    obj_defaults.max_range = c.trial.robot.camera.max_range();
-    c.trial.objective = parse_objective_params(file.section("objective"), obj_defaults);
-    const YAML::Node planning = file.section("planning");
-    if (planning && !planning.IsNull()) {
-      YAML::Node p = YAML::Clone(planning);
-      if (p.IsMap() && !p["preset"]) p["preset"] = preset;  // the file's preset is the base
-      c.trial.planner = planner_config_from_yaml(p);
-    }
-    file.finish();
-    c.trial.validate();
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    if (msg.rfind(path.string(), 0) == 0) throw;
-    throw std::invalid_argument(fmt::format("{}: {}", path.string(), msg));
-  }
+  c.trial.robot = parse_sensor_section(file.section("robot"), c.trial.robot);
+  c.trial.human = parse_human_section(file.section("human"), c.trial.human);
+  c.trial.robot_sim.no_return = c.trial.robot.no_return;
+  c.trial.human_sim.no_return = c.trial.human.no_return;
+  ObjectiveParams obj_defaults = c.trial.objective;
+  obj_defaults.max_range = c.trial.robot.camera.max_range();
+  c.trial.objective = parse_objective_params(file.section("objective"), obj_defaults);
+  const ConfigSection planning = file.section("planning");
+  if (planning.present()) c.trial.planner = planner_config_from_yaml(planning, preset);  // the file's preset is the base
+  file.finish();
+  file.top_level().checked([&] { c.trial.validate(); });
   c.resolved = resolved_json(c, YAML::Dump(file.root()));
   return c;
 }

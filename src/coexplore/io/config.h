@@ -14,14 +14,14 @@
 //   human:                       # the same keys, plus
 //     fov_fraction: 0.4          # central fraction of the image marking the ROI
 //
-// Later layers add their own top-level sections and read them with the helpers
-// of io/yaml_util.h on the same ConfigFile.
+// Later layers add their own top-level sections and read them through
+// base/config_file.h on the same ConfigFile.
 
 #include <filesystem>
+#include <initializer_list>
 #include <string_view>
-#include <yaml-cpp/yaml.h>
 
-#include "coexplore/base/yaml_util.h"
+#include "coexplore/base/config_file.h"
 #include "coexplore/map/grid_geometry.h"
 #include "coexplore/map/occupancy_model.h"
 #include "coexplore/map/scan_integrator.h"
@@ -64,24 +64,21 @@ struct MapConfig {
 SensorConfig default_robot_sensor();
 HumanSensorConfig default_human_sensor();
 
-/// Parses the `grid` section: min and max required, resolution defaults to 0.3.
-/// Throws std::invalid_argument naming the key (also for min >= max or a
-/// non-positive resolution).
-GridConfig parse_grid_section(const YAML::Node& node, std::string_view section = "grid");
+/// Parses the `grid` section (required): min and max required, resolution
+/// defaults to 0.3. Throws a ConfigError naming the key (also for min >= max
+/// or a non-positive resolution).
+GridConfig parse_grid_section(const ConfigSection& section);
 
 /// Parses a sensor section over `defaults` (absent keys keep their default).
 /// `extra_keys` are keys the caller reads itself from the same section.
-SensorConfig parse_sensor_section(const YAML::Node& node, std::string_view section,
-                                  const SensorConfig& defaults,
+SensorConfig parse_sensor_section(const ConfigSection& section, const SensorConfig& defaults,
                                   std::initializer_list<std::string_view> extra_keys = {});
 /// The human section: a sensor section plus fov_fraction in (0, 1].
-HumanSensorConfig parse_human_section(const YAML::Node& node, std::string_view section,
-                                      const HumanSensorConfig& defaults);
+HumanSensorConfig parse_human_section(const ConfigSection& section, const HumanSensorConfig& defaults);
 /// An `occupancy` sub-section over `defaults`; validated.
-OccupancyModel parse_occupancy_section(const YAML::Node& node, std::string_view section,
-                                       const OccupancyModel& defaults);
+OccupancyModel parse_occupancy_section(const ConfigSection& section, const OccupancyModel& defaults);
 
-/// Reads the grid, human and robot sections of `file` (errors name the file).
+/// Reads the grid, human and robot sections of `file`.
 /// Does not call file.finish(): the caller decides which other sections exist.
 MapConfig parse_map_config(ConfigFile& file);
 

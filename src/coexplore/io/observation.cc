@@ -7,50 +7,37 @@
 #include "coexplore/io/depth_png.h"
 #include "coexplore/io/point_cloud.h"
 #include "coexplore/io/pose_yaml.h"
-#include "coexplore/base/yaml_util.h"
+#include "coexplore/base/config_file.h"
 
 namespace coexplore {
 namespace fs = std::filesystem;
 
 ObservationSpec read_observation_file(const fs::path& path) {
-  const YAML::Node root = load_yaml_file(path);
-  return with_file_context(path, [&] {
-    check_keys(root, "", {"sensor", "pose", "cloud", "cloud_frame", "depth", "depth_scale"});
-    ObservationSpec s;
-    s.file = path;
-    const fs::path folder = path.parent_path();
-    auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? fs::path(p) : folder / p; };
-    s.sensor = get_or<std::string>(root, "", "sensor", "");
-    if (!s.sensor.empty() && s.sensor != "human" && s.sensor != "robot") {
-      throw std::invalid_argument(fmt::format("sensor: must be human or robot, got '{}'", s.sensor));
-    }
-    const YAML::Node pose = yaml_child(root, "pose");
-    if (pose.IsNull()) throw std::invalid_argument("pose: missing (required)");
-    if (pose.IsScalar()) {
-      s.world_from_sensor = read_pose_file(resolve(pose.Scalar()));
-    } else {
-      s.world_from_sensor = parse_pose(pose, "pose");
-    }
-    const std::string cloud = get_or<std::string>(root, "", "cloud", "");
-    const std::string depth = get_or<std::string>(root, "", "depth", "");
-    if (cloud.empty() == depth.empty()) {
-      throw std::invalid_argument(fmt::format("give exactly one of 'cloud' and 'depth' ({} given)", cloud.empty() ? "neither" : "both"));
-    }
-    if (!cloud.empty()) {
-      s.cloud = resolve(cloud);
-      const std::string frame = get_or<std::string>(root, "", "cloud_frame", "sensor");
-      if (frame != "sensor" && frame != "world") {
-        throw std::invalid_argument(fmt::format("cloud_frame: must be sensor or world, got '{}'", frame));
-      }
-      s.cloud_in_world = frame == "world";
-      if (root["depth_scale"]) throw std::invalid_argument("depth_scale: only meaningful with 'depth'");
-    } else {
-      s.depth = resolve(depth);
-      s.depth_scale = get_positive(root, "", "depth_scale", s.depth_scale);
-      if (root["cloud_frame"]) throw std::invalid_argument("cloud_frame: only meaningful with 'cloud'");
-    }
-    return s;
-  });
+  const ConfigFile file(path);
+  const ConfigSection root = file.top_level();
+  root.check_keys({"sensor", "pose", "cloud", "cloud_frame", "depth", "depth_scale"});
+  ObservationSpec s;
+  s.file = path;
+  auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? fs::path(p) : file.folder() / p; };
+  s.sensor = root.one_of("sensor", "", {"human", "robot"});
+  const ConfigSection pose = root.child("pose");
+  s.world_from_sensor =
+      pose.present() && pose.node().IsScalar() ? read_pose_file(resolve(pose.as<std::string>())) : parse_pose(pose);
+  const std::string cloud = root.get<std::string>("cloud", "");
+  const std::string depth = root.get<std::string>("depth", "");
+  if (cloud.empty() == depth.empty()) {
+    root.fail(fmt::format("give exactly one of 'cloud' and 'depth' ({} given)", cloud.empty() ? "neither" : "both"));
+  }
+  if (!cloud.empty()) {
+    s.cloud = resolve(cloud);
+    s.cloud_in_world = root.one_of("cloud_frame", "sensor", {"sensor", "world"}) == "world";
+    if (root.has("depth_scale")) root.fail("depth_scale", "only meaningful with 'depth'");
+  } else {
+    s.depth = resolve(depth);
+    s.depth_scale = root.positive("depth_scale", s.depth_scale);
+    if (root.has("cloud_frame")) root.fail("cloud_frame", "only meaningful with 'cloud'");
+  }
+  return s;
 }
 
 ObservationScan load_observation_scan(const ObservationSpec& spec, const SensorConfig& sensor) {

@@ -10,17 +10,17 @@
 
 #include <Eigen/Geometry>
 #include <filesystem>
-#include <string_view>
 #include <yaml-cpp/yaml.h>
+
+#include "coexplore/base/config_file.h"
 
 namespace coexplore {
 
-/// Parses a pose map; `section` names it in messages. The quaternion is
-/// normalised; a zero-norm or non-finite quaternion, a missing key or a
-/// malformed value throws std::invalid_argument naming it.
-Eigen::Isometry3d parse_pose(const YAML::Node& node, std::string_view section);
+/// Parses a pose map. The quaternion is normalised; a zero-norm or non-finite
+/// quaternion, a missing key or a malformed value throws a ConfigError naming it.
+Eigen::Isometry3d parse_pose(const ConfigSection& section);
 
-/// Reads a pose file (a pose map at the top level); errors name the file.
+/// Reads a pose file (a pose map at the top level).
 Eigen::Isometry3d read_pose_file(const std::filesystem::path& path);
 
 /// The pose map of a world-from-camera pose (frame: camera), for writers.

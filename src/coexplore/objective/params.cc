@@ -1,12 +1,12 @@
 #include "coexplore/objective/params.h"
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <type_traits>
+
+#include "coexplore/base/config_file.h"
 
 namespace coexplore {
 
@@ -65,49 +65,20 @@ void check_objective_name(std::string_view name) {
   }
 }
 
-namespace {
-
-template <class T>
-T read_scalar(const YAML::Node& node, const std::string& key) {
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    throw std::invalid_argument(fmt::format("objective.{}: expected {}, got '{}'", key,
-                                            std::is_same_v<T, bool> ? "true or false" : "a number",
-                                            node.IsScalar() ? node.Scalar() : std::string("<non-scalar>")));
-  }
-}
-
-}  // namespace
-
-ObjectiveParams parse_objective_params(const YAML::Node& section, ObjectiveParams p) {
-  if (!section.IsDefined() || section.IsNull()) {
-    p.validate();
-    return p;
-  }
-  if (!section.IsMap()) throw std::invalid_argument("objective section must be a map");
-  for (const auto& kv : section) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node& v = kv.second;
-    if (key == "alpha_roi") p.alpha_roi = read_scalar<double>(v, key);
-    else if (key == "alpha_pa") p.alpha_pa = read_scalar<double>(v, key);
-    else if (key == "range_sigma") p.range_sigma = read_scalar<double>(v, key);
-    else if (key == "csqmi_band_sigmas") p.csqmi_band_sigmas = read_scalar<double>(v, key);
-    else if (key == "ray_spacing") p.ray_spacing = read_scalar<double>(v, key);
-    else if (key == "max_range") p.max_range = read_scalar<double>(v, key);
-    else if (key == "planar_beams") p.planar_beams = read_scalar<int>(v, key);
-    else if (key == "clamp_p_min") p.clamp_p_min = read_scalar<double>(v, key);
-    else if (key == "clamp_p_max") p.clamp_p_max = read_scalar<double>(v, key);
-    else if (key == "clamped_cells_certain") p.clamped_cells_certain = read_scalar<bool>(v, key);
-    else {
-      throw std::invalid_argument(fmt::format(
-          "unknown key 'objective.{}' (allowed: alpha_roi, alpha_pa, range_sigma, "
-          "csqmi_band_sigmas, ray_spacing, max_range, planar_beams, clamp_p_min, clamp_p_max, "
-          "clamped_cells_certain)",
-          key));
-    }
-  }
-  p.validate();
+ObjectiveParams parse_objective_params(const ConfigSection& s, ObjectiveParams p) {
+  s.check_keys({"alpha_roi", "alpha_pa", "range_sigma", "csqmi_band_sigmas", "ray_spacing", "max_range",
+                "planar_beams", "clamp_p_min", "clamp_p_max", "clamped_cells_certain"});
+  p.alpha_roi = s.get("alpha_roi", p.alpha_roi);
+  p.alpha_pa = s.get("alpha_pa", p.alpha_pa);
+  p.range_sigma = s.get("range_sigma", p.range_sigma);
+  p.csqmi_band_sigmas = s.get("csqmi_band_sigmas", p.csqmi_band_sigmas);
+  p.ray_spacing = s.get("ray_spacing", p.ray_spacing);
+  p.max_range = s.get("max_range", p.max_range);
+  p.planar_beams = s.get("planar_beams", p.planar_beams);
+  p.clamp_p_min = s.get("clamp_p_min", p.clamp_p_min);
+  p.clamp_p_max = s.get("clamp_p_max", p.clamp_p_max);
+  p.clamped_cells_certain = s.get("clamped_cells_certain", p.clamped_cells_certain);
+  s.checked([&] { p.validate(); });
   return p;
 }
 

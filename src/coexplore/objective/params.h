@@ -5,11 +5,9 @@
 #include <string>
 #include <string_view>
 
-namespace YAML {
-class Node;
-}
-
 namespace coexplore {
+
+class ConfigSection;
 
 /// Tunable values of CSQMI, ROI-CSQMI and OAVI. Defaults are Table I's simulation
 /// values where the paper gives one, and our documented choices elsewhere.
@@ -86,7 +84,7 @@ void check_objective_name(std::string_view name);
 /// max_range, planar_beams, clamp_p_min, clamp_p_max, clamped_cells_certain
 /// (a bool). An unknown key, a non-map section or a value of the
 /// wrong type throws std::invalid_argument naming it; the result is validated.
-/// A null/undefined node returns the (validated) defaults.
-ObjectiveParams parse_objective_params(const YAML::Node& section, ObjectiveParams defaults = {});
+/// An absent section returns the (validated) defaults.
+ObjectiveParams parse_objective_params(const ConfigSection& section, ObjectiveParams defaults = {});
 
 }  // namespace coexplore

@@ -1,121 +1,51 @@
 #include "coexplore/planning/planning_yaml.h"
 
-#include <fmt/format.h>
-#include <fmt/ranges.h>
-
-#include <initializer_list>
-#include <stdexcept>
-#include <string_view>
+#include <yaml-cpp/yaml.h>
 
 namespace coexplore {
 
-namespace {
+PlannerConfig planner_config_from_yaml(const ConfigSection& s, std::string_view default_preset) {
+  s.check_keys({"preset", "planning_rate_hz", "mapping_rate_hz", "min_informative_score", "when_uninformative",
+                "primitives", "collision"});
+  const std::string preset = s.one_of("preset", default_preset, {"paper_sim", "paper_hw"});
+  PlannerConfig c = preset == "paper_hw" ? PlannerConfig::PaperHw() : PlannerConfig::PaperSim();
+  c.planning_rate_hz = s.get("planning_rate_hz", c.planning_rate_hz);
+  c.mapping_rate_hz = s.get("mapping_rate_hz", c.mapping_rate_hz);
+  c.min_informative_score = s.get("min_informative_score", c.min_informative_score);
+  c.when_uninformative = s.choice("when_uninformative", c.when_uninformative,
+                                  {{"straight", UninformativePolicy::kStraight},
+                                   {"turn", UninformativePolicy::kTurn},
+                                   {"toward_roi", UninformativePolicy::kTowardRoi}});
 
-void require_map(const YAML::Node& n, const std::string& where) {
-  if (!n.IsMap()) throw std::invalid_argument(fmt::format("{} must be a mapping", where));
-}
+  const ConfigSection p = s.child("primitives");
+  p.check_keys({"v_max", "yaw_rates", "vertical_speeds", "duration", "blend_time", "sample_step", "turn_yaw_rate"});
+  PrimitiveLibraryConfig& l = c.primitives;
+  l.v_max = p.get("v_max", l.v_max);
+  l.yaw_rates = p.get("yaw_rates", l.yaw_rates);
+  l.vertical_speeds = p.get("vertical_speeds", l.vertical_speeds);
+  l.duration = p.get("duration", l.duration);
+  l.blend_time = p.get("blend_time", l.blend_time);
+  l.sample_step = p.get("sample_step", l.sample_step);
+  l.turn_yaw_rate = p.get("turn_yaw_rate", l.turn_yaw_rate);
+  p.checked([&] { l.validate(); });
 
-void check_keys(const YAML::Node& n, const std::string& where,
-                std::initializer_list<std::string_view> allowed) {
-  for (const auto& kv : n) {
-    const std::string key = kv.first.as<std::string>();
-    bool ok = false;
-    for (std::string_view a : allowed) ok = ok || key == a;
-    if (!ok)
-      throw std::invalid_argument(
-          fmt::format("unknown key '{}.{}' (allowed: {})", where, key, fmt::join(allowed, ", ")));
-  }
-}
-
-template <class T>
-void read(const YAML::Node& n, const char* key, const std::string& where, T& out) {
-  const YAML::Node v = n[key];
-  if (!v) return;
-  try {
-    out = v.as<T>();
-  } catch (const YAML::Exception&) {
-    throw std::invalid_argument(fmt::format("{}.{}: cannot read '{}' as the expected type", where,
-                                            key, YAML::Dump(v)));
-  }
-}
-
-}  // namespace
-
-PlannerConfig planner_config_from_yaml(const YAML::Node& section) {
-  const std::string where = "planning";
-  if (!section || section.IsNull()) return PlannerConfig::PaperSim();
-  require_map(section, where);
-  check_keys(section, where,
-             {"preset", "planning_rate_hz", "mapping_rate_hz", "min_informative_score", "when_uninformative",
-              "primitives", "collision"});
-  PlannerConfig c = PlannerConfig::PaperSim();
-  if (section["preset"]) {
-    std::string preset;
-    read(section, "preset", where, preset);
-    if (preset == "paper_sim") c = PlannerConfig::PaperSim();
-    else if (preset == "paper_hw") c = PlannerConfig::PaperHw();
-    else
-      throw std::invalid_argument(
-          fmt::format("planning.preset: unknown preset '{}' (expected paper_sim or paper_hw)", preset));
-  }
-  read(section, "planning_rate_hz", where, c.planning_rate_hz);
-  read(section, "mapping_rate_hz", where, c.mapping_rate_hz);
-  read(section, "min_informative_score", where, c.min_informative_score);
-  if (section["when_uninformative"]) {
-    std::string policy;
-    read(section, "when_uninformative", where, policy);
-    if (policy == "straight") c.when_uninformative = UninformativePolicy::kStraight;
-    else if (policy == "turn") c.when_uninformative = UninformativePolicy::kTurn;
-    else if (policy == "toward_roi") c.when_uninformative = UninformativePolicy::kTowardRoi;
-    else
-      throw std::invalid_argument(fmt::format(
-          "planning.when_uninformative: unknown policy '{}' (expected straight, turn or toward_roi)", policy));
-  }
-  if (const YAML::Node p = section["primitives"]) {
-    const std::string w = where + ".primitives";
-    require_map(p, w);
-    check_keys(p, w, {"v_max", "yaw_rates", "vertical_speeds", "duration", "blend_time",
-                      "sample_step", "turn_yaw_rate"});
-    PrimitiveLibraryConfig& l = c.primitives;
-    read(p, "v_max", w, l.v_max);
-    read(p, "yaw_rates", w, l.yaw_rates);
-    read(p, "vertical_speeds", w, l.vertical_speeds);
-    read(p, "duration", w, l.duration);
-    read(p, "blend_time", w, l.blend_time);
-    read(p, "sample_step", w, l.sample_step);
-    read(p, "turn_yaw_rate", w, l.turn_yaw_rate);
-  }
-  if (const YAML::Node k = section["collision"]) {
-    const std::string w = where + ".collision";
-    require_map(k, w);
-    check_keys(k, w, {"robot_radius", "safety_margin", "unknown", "start_footprint_free"});
-    read(k, "robot_radius", w, c.collision.robot_radius);
-    read(k, "safety_margin", w, c.collision.safety_margin);
-    read(k, "start_footprint_free", w, c.collision.start_footprint_free);
-    if (k["unknown"]) {
-      std::string u;
-      read(k, "unknown", w, u);
-      if (u == "blocked") c.collision.unknown = UnknownPolicy::kBlocked;
-      else if (u == "free") c.collision.unknown = UnknownPolicy::kFree;
-      else
-        throw std::invalid_argument(
-            fmt::format("planning.collision.unknown must be 'blocked' or 'free', got '{}'", u));
-    }
-  }
-  c.validate();
+  const ConfigSection k = s.child("collision");
+  k.check_keys({"robot_radius", "safety_margin", "unknown", "start_footprint_free"});
+  c.collision.robot_radius = k.get("robot_radius", c.collision.robot_radius);
+  c.collision.safety_margin = k.get("safety_margin", c.collision.safety_margin);
+  c.collision.start_footprint_free = k.get("start_footprint_free", c.collision.start_footprint_free);
+  c.collision.unknown =
+      k.choice("unknown", c.collision.unknown, {{"blocked", UnknownPolicy::kBlocked}, {"free", UnknownPolicy::kFree}});
+  k.checked([&] { c.collision.validate(); });
+  s.checked([&] { c.validate(); });
   return c;
 }
 
 PlannerConfig planner_config_from_yaml_string(const std::string& document) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(document);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(fmt::format("planning config: invalid YAML: {}", e.what()));
-  }
-  if (!root.IsMap() || !root["planning"])
-    throw std::invalid_argument("planning config: no top-level 'planning' section");
-  return planner_config_from_yaml(root["planning"]);
+  ConfigFile file = ConfigFile::from_string(document);
+  const ConfigSection section = file.section("planning");
+  if (!file.has("planning")) section.require_present();  // `planning:` left empty means the defaults
+  return planner_config_from_yaml(section);
 }
 
 std::string planner_config_to_yaml(const PlannerConfig& c) {

@@ -23,22 +23,22 @@
 //
 // Every key is optional; a missing key keeps the preset's value.
 
-#include <yaml-cpp/yaml.h>
-
 #include <string>
+#include <string_view>
 
+#include "coexplore/base/config_file.h"
 #include "coexplore/planning/planner.h"
 
 namespace coexplore {
 
-/// Parses the *contents* of a planning section (the node under `planning:`)
-/// and validates the result. Throws std::invalid_argument naming the key for
-/// an unknown key, a wrong type or a bad value.
-PlannerConfig planner_config_from_yaml(const YAML::Node& section);
+/// Parses a planning section over the preset it names, or over
+/// `default_preset` when it names none, and validates the result. Throws a
+/// ConfigError naming the key for an unknown key, a wrong type or a bad value.
+PlannerConfig planner_config_from_yaml(const ConfigSection& section, std::string_view default_preset = "paper_sim");
 /// Parses a YAML document whose top level holds a `planning:` section.
 PlannerConfig planner_config_from_yaml_string(const std::string& document);
-/// The section's contents as YAML (every key written), so that
-/// planner_config_from_yaml(YAML::Load(to_yaml(c))) == c.
+/// The section's contents as YAML (every key written), so that parsing it as
+/// a planning section gives `config` back.
 std::string planner_config_to_yaml(const PlannerConfig& config);
 
 }  // namespace coexplore

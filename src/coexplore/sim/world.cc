@@ -2,15 +2,15 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
-#include <set>
 #include <stdexcept>
+#include <vector>
 
+#include "coexplore/base/config_file.h"
 #include "coexplore/sensor/frames.h"
 #include "coexplore/sim/mesh_io.h"
 #include "coexplore/sim/ray_scene.h"
@@ -20,43 +20,6 @@ namespace coexplore {
 namespace {
 
 std::string fmt_vec(const Eigen::Vector3d& v) { return fmt::format("({:g}, {:g}, {:g})", v.x(), v.y(), v.z()); }
-
-// Rejects keys outside `allowed`, so a typo never silently becomes a default.
-void check_keys(const YAML::Node& node, const std::set<std::string>& allowed, const std::string& where) {
-  if (!node.IsMap()) throw std::invalid_argument(fmt::format("{} must be a mapping", where));
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    if (!allowed.count(key)) {
-      throw std::invalid_argument(fmt::format("unknown key '{}' in {} (allowed: {})", key, where,
-                                              fmt::join(allowed, ", ")));
-    }
-  }
-}
-
-YAML::Node require(const YAML::Node& node, const char* key, const std::string& where) {
-  YAML::Node v = node[key];
-  if (!v) throw std::invalid_argument(fmt::format("{} is missing '{}'", where, key));
-  return v;
-}
-
-double scalar(const YAML::Node& n, const std::string& what) {
-  try {
-    const double v = n.as<double>();
-    if (!std::isfinite(v)) throw std::invalid_argument("");
-    return v;
-  } catch (const std::exception&) {
-    throw std::invalid_argument(fmt::format("{} must be a finite number", what));
-  }
-}
-
-Eigen::VectorXd vector(const YAML::Node& n, int size, const std::string& what) {
-  if (!n.IsSequence() || static_cast<int>(n.size()) != size) {
-    throw std::invalid_argument(fmt::format("{} must be a list of {} numbers", what, size));
-  }
-  Eigen::VectorXd v(size);
-  for (int i = 0; i < size; ++i) v[i] = scalar(n[i], what);
-  return v;
-}
 
 }  // namespace
 
@@ -121,62 +84,53 @@ Eigen::Vector3d sample_robot_start(const World& world, const RayScene& scene, do
 
 World load_world_yaml(const std::string& path) {
   namespace fs = std::filesystem;
-  if (!fs::is_regular_file(path)) throw std::runtime_error(fmt::format("world file '{}' does not exist", path));
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(fmt::format("cannot parse '{}': {}", path, e.what()));
-  }
-  const std::string where = fmt::format("world file '{}'", path);
-  check_keys(root, {"name", "description", "mesh", "mesh_scale", "box", "resolution", "human", "human_range",
-                    "human_fov_fraction"},
-             where);
+  const ConfigFile file(path);
+  const ConfigSection root = file.top_level();
+  root.check_keys({"name", "description", "mesh", "mesh_scale", "box", "resolution", "human", "human_range",
+                   "human_fov_fraction"});
   World w;
-  w.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
-  if (root["description"]) w.description = root["description"].as<std::string>();
-  const double scale = root["mesh_scale"] ? scalar(root["mesh_scale"], "mesh_scale") : 1.0;
-  const fs::path mesh_path = fs::path(path).parent_path() / require(root, "mesh", where).as<std::string>();
+  w.name = root.get("name", fs::path(path).stem().string());
+  w.description = root.get("description", w.description);
+  const double scale = root.positive("mesh_scale", 1.0);
+  const fs::path mesh_path = file.folder() / root.required<std::string>("mesh");
 
-  const YAML::Node box = require(root, "box", where);
-  check_keys(box, {"min", "max"}, where + " box");
-  const Eigen::Vector3d lo = vector(require(box, "min", where + " box"), 3, "box.min");
-  const Eigen::Vector3d hi = vector(require(box, "max", where + " box"), 3, "box.max");
+  const ConfigSection box = root.child("box");
+  box.check_keys({"min", "max"});
+  const Eigen::Vector3d lo = box.vector3("min");
+  const Eigen::Vector3d hi = box.vector3("max");
   if (!((hi - lo).array() > 0).all()) {
-    throw std::invalid_argument(fmt::format("{}: box.max {} must exceed box.min {} on every axis", where,
-                                            fmt_vec(hi), fmt_vec(lo)));
+    box.fail(fmt::format("max {} must exceed min {} on every axis", fmt_vec(hi), fmt_vec(lo)));
   }
   w.box = Eigen::AlignedBox3d(lo, hi);
-  if (root["resolution"]) w.resolution = scalar(root["resolution"], "resolution");
-  if (root["human_range"]) w.human_range = scalar(root["human_range"], "human_range");
-  if (root["human_fov_fraction"]) w.human_fov_fraction = scalar(root["human_fov_fraction"], "human_fov_fraction");
-
-  const YAML::Node human = require(root, "human", where);
-  check_keys(human, {"position", "yaw", "quaternion"}, where + " human");
-  const Eigen::Vector3d pos = vector(require(human, "position", where + " human"), 3, "human.position");
-  if (human["yaw"] && human["quaternion"]) {
-    throw std::invalid_argument(fmt::format("{}: give human.yaw or human.quaternion, not both", where));
+  w.resolution = root.positive("resolution", w.resolution);
+  w.human_range = root.positive("human_range", w.human_range);
+  w.human_fov_fraction = root.get("human_fov_fraction", w.human_fov_fraction);
+  if (!(w.human_fov_fraction > 0 && w.human_fov_fraction <= 1)) {
+    root.fail("human_fov_fraction", fmt::format("must be in (0, 1], got {}", w.human_fov_fraction));
   }
-  if (human["quaternion"]) {
-    const Eigen::VectorXd q = vector(human["quaternion"], 4, "human.quaternion [w, x, y, z]");
-    if (!(q.norm() > 1e-9)) throw std::invalid_argument(fmt::format("{}: human.quaternion is zero", where));
+
+  const ConfigSection human = root.child("human");
+  human.check_keys({"position", "yaw", "quaternion"});
+  const Eigen::Vector3d pos = human.vector3("position");
+  // Checked here, before reading a possibly large mesh.
+  if (!w.box.contains(pos)) {
+    human.fail("position", fmt::format("{} lies outside the map box {} - {}", fmt_vec(pos), fmt_vec(lo), fmt_vec(hi)));
+  }
+  if (human.has("yaw") && human.has("quaternion")) human.fail("give yaw or quaternion, not both");
+  if (human.has("quaternion")) {
+    const std::vector<double> q = human.list<double>("quaternion", 4);  // [w, x, y, z]
     const Eigen::Quaterniond body(q[0], q[1], q[2], q[3]);
+    if (!(body.norm() > 1e-9)) human.fail("quaternion", "is zero");
     w.human_pose = Eigen::Isometry3d::Identity();
     w.human_pose.linear() = body.normalized().toRotationMatrix() * body_R_camera();
     w.human_pose.translation() = pos;
   } else {
-    const double yaw = human["yaw"] ? scalar(human["yaw"], "human.yaw") : 0.0;
-    w.human_pose = camera_pose_from_yaw(pos, yaw);
+    w.human_pose = camera_pose_from_yaw(pos, human.finite("yaw", 0.0));
   }
   w.start_height = pos.z();
   w.robot_start_box = robot_start_box_around(pos, w.box);
-  // Check the pose against the box before reading a possibly large mesh (a
-  // one-triangle placeholder stands in for the mesh during this check).
-  w.mesh.vertices.emplace_back(0, 0, 0);
-  w.mesh.triangles.emplace_back(0, 0, 0);
-  w.validate();
   w.mesh = load_mesh(mesh_path, scale);
-  w.validate();
+  root.checked([&] { w.validate(); });
   return w;
 }
 

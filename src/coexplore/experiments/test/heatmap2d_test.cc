@@ -1,13 +1,13 @@
 // The paper's 2D example (figs. 3-4): the map after the human scan, and the
 // qualitative findings the figures show, checked on the computed values.
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <sstream>
 
-#include "coexplore/objective/evaluate.h"
+#include "coexplore/base/config_file.h"
 #include "coexplore/experiments/heatmap2d.h"
+#include "coexplore/objective/evaluate.h"
 
 namespace coexplore {
 namespace {
@@ -134,18 +134,36 @@ TEST(Heatmap2D, CsvFilesHaveOneRowPerYAndEmptyFieldsForOccupiedCells) {
   EXPECT_EQ(grid_csv({1.5, NAN, 2, 3}, 2, 2), "1.5,\n2,3\n");
 }
 
+Heatmap2DParams parse_string(const std::string& text) {
+  ConfigFile file = ConfigFile::from_string(text);
+  return parse_heatmap2d_params(file);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_string(text);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(Heatmap2D, ConfigIsStrict) {
-  const Heatmap2DParams p = parse_heatmap2d_params(
-      YAML::Load("heatmap: {cells: 50, obstacle: [20, 15, 30, 16], human_cell: [25, 0]}\n"
-                 "objective: {alpha_pa: 0.1, planar_beams: 90}"));
+  const Heatmap2DParams p = parse_string(
+      "heatmap: {cells: 50, obstacle: [20, 15, 30, 16], human_cell: [25, 0]}\n"
+      "objective: {alpha_pa: 0.1, planar_beams: 90}");
   EXPECT_EQ(p.cells, 50);
   EXPECT_EQ(p.obstacle[2], 30);
   EXPECT_EQ(p.objective.alpha_pa, 0.1);
   EXPECT_EQ(p.objective.max_range, 3.0);  // the example's default survives a partial section
-  EXPECT_THROW(parse_heatmap2d_params(YAML::Load("heatmap: {beams: 3}")), std::invalid_argument);
-  EXPECT_THROW(parse_heatmap2d_params(YAML::Load("plot: {}")), std::invalid_argument);
-  EXPECT_THROW(parse_heatmap2d_params(YAML::Load("objective: {alpha_roi: -1}")), std::invalid_argument);
-  EXPECT_THROW(parse_heatmap2d_params(YAML::Load("heatmap: {human_cell: [200, 0]}")), std::invalid_argument);
+  EXPECT_EQ(parse_string("").cells, 100);
+  EXPECT_NE(error_of("heatmap: {beams: 3}").find("1: heatmap.beams: unknown key (allowed: cells, "), std::string::npos);
+  EXPECT_EQ(error_of("plot: {}"), "1: plot: unknown top-level key (known: heatmap, objective)");
+  EXPECT_EQ(error_of("objective: {alpha_roi: -1}"),
+            "1: objective: alpha_roi must be finite and non-negative, got -1");
+  EXPECT_EQ(error_of("heatmap: {human_cell: [200, 0]}"),
+            "1: heatmap: heatmap.human_cell (200, 0) is outside the 100 x 100 grid");
+  EXPECT_EQ(error_of("heatmap:\n  obstacle: [1, 2, 3]"), "2: heatmap.obstacle: expected a list of 4 values, got 3");
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ TEST(StudyConfigTest, ShippedConfigsLoad) {
 }
 
 TEST(StudyConfigTest, MistakesAreNamed) {
+  const std::string f = (fs::temp_directory_path() / "coexplore_cfg_bad.yaml").string();
   auto message = [](const std::string& text) {
     try {
       load_study_config(write_config("bad", text));
@@ -47,13 +48,24 @@ TEST(StudyConfigTest, MistakesAreNamed) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message("study: {seeds: 3, colour: red}\n").find("colour"), std::string::npos);
-  EXPECT_NE(message("studdy: {seeds: 3}\n").find("studdy"), std::string::npos);
-  EXPECT_NE(message("study: {seeds: 0}\n").find("seeds"), std::string::npos);
-  EXPECT_NE(message("study: {objectives: [oavi, nbv]}\n").find("nbv"), std::string::npos);
-  EXPECT_NE(message("preset: paper_xx\n").find("paper_xx"), std::string::npos);
-  EXPECT_NE(message("trial: {resolution: -1}\n").find("resolution"), std::string::npos);
-  EXPECT_NE(message("trial: {always_update_distance: maybe}\n").find("always_update_distance"), std::string::npos);
+  EXPECT_EQ(message("study: {seeds: 3, colour: red}\n"),
+            f + ":1: study.colour: unknown key (allowed: environments, objectives, seeds, first_seed, duration_s)");
+  EXPECT_EQ(message("seed: 1\nstuddy: {seeds: 3}\n").rfind(f + ":1: seed: unknown top-level key (known: ", 0), 0u);
+  EXPECT_EQ(message("study: {seeds: 0}\n"), f + ":1: study: study seeds must be >= 1, got 0");
+  EXPECT_EQ(message("study:\n  objectives: [oavi, nbv]\n").rfind(f + ":2: study.objectives: unknown objective 'nbv'", 0),
+            0u);
+  EXPECT_EQ(message("preset: paper_xx\n"), f + ":1: preset: expected paper_sim or paper_hw, got 'paper_xx'");
+  EXPECT_EQ(message("trial: {resolution: -1}\n"), f + ": trial resolution must be >= 0, got -1");
+  EXPECT_EQ(message("trial:\n  always_update_distance: maybe\n"),
+            f + ":2: trial.always_update_distance: expected true or false, got 'maybe'");
+  EXPECT_EQ(message("study: {first_seed: -1}\n"), f + ":1: study.first_seed: expected an integer, got '-1'");
+  EXPECT_EQ(message("planning: {primitives: {v_max: x}}\n"),
+            f + ":1: planning.primitives.v_max: expected a number, got 'x'");
+}
+
+TEST(StudyConfigTest, TheFilesPresetIsThePlanningBase) {
+  const StudyConfig hw = load_study_config(write_config("hw", "preset: paper_hw\nplanning: {planning_rate_hz: 1}\n"));
+  EXPECT_EQ(hw.trial.planner.primitives.num_forward(), 15u);
 }
 
 }  // namespace

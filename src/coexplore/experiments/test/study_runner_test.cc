@@ -1,6 +1,7 @@
 // The study runner's bookkeeping with a stand-in trial: resume, shards, merge,
 // folders holding another study, and independence from the job count.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <atomic>
 #include <filesystem>

@@ -3,7 +3,7 @@
 #include "coexplore/io/config.h"
 #include "coexplore/io/observation.h"
 #include "coexplore/io/pose_yaml.h"
-#include "coexplore/base/yaml_util.h"
+#include "coexplore/base/config_file.h"
 #include "coexplore/sensor/frames.h"
 #include "coexplore/base/test/test_util.h"
 
@@ -13,45 +13,50 @@ using testing::expect_error;
 using testing::TempDir;
 using testing::write_text;
 
+Eigen::Isometry3d pose_of(const std::string& text) { return parse_pose(ConfigSection::from_string(text, "pose")); }
+
 TEST(PoseYaml, ListAndMapQuaternionsNormalised) {
-  const auto a = parse_pose(YAML::Load("{position: [1, 2, 3], orientation: [2, 0, 0, 2]}"), "pose");
+  const auto a = pose_of("{position: [1, 2, 3], orientation: [2, 0, 0, 2]}");
   const Eigen::Matrix3d expect = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   EXPECT_TRUE(a.linear().isApprox(expect, 1e-12));
   EXPECT_EQ(a.translation(), Eigen::Vector3d(1, 2, 3));
-  const auto b = parse_pose(YAML::Load("{position: [1, 2, 3], orientation: {w: 0.5, x: 0, y: 0, z: 0.5}}"), "pose");
+  const auto b = pose_of("{position: [1, 2, 3], orientation: {w: 0.5, x: 0, y: 0, z: 0.5}}");
   EXPECT_TRUE(b.isApprox(a, 1e-12));
-  const auto c = parse_pose(YAML::Load("{position: [0, 0, 1], orientation: [1, 0, 0, 0], frame: body}"), "pose");
+  const auto c = pose_of("{position: [0, 0, 1], orientation: [1, 0, 0, 0], frame: body}");
   EXPECT_TRUE(c.linear().isApprox(body_R_camera()));
 }
 
 TEST(PoseYaml, Errors) {
-  expect_error<std::invalid_argument>([] { parse_pose(YAML::Load("{position: [0,0,0], orientation: [0,0,0,0]}"), "pose"); },
-                                      "zero norm");
-  expect_error<std::invalid_argument>([] { parse_pose(YAML::Load("{position: [0,0], orientation: [1,0,0,0]}"), "pose"); },
-                                      "pose.position");
-  expect_error<std::invalid_argument>([] { parse_pose(YAML::Load("{position: [0,0,0], orientation: [1,0,0]}"), "pose"); },
-                                      "got 3 values");
-  expect_error<std::invalid_argument>([] { parse_pose(YAML::Load("{position: [0,0,0]}"), "pose"); },
-                                      "pose.orientation: missing");
-  expect_error<std::invalid_argument>(
-      [] { parse_pose(YAML::Load("{position: [0,0,0], orientation: [1,0,0,0], scale: 2}"), "pose"); },
-      "unknown key 'scale' in section 'pose'");
-  expect_error<std::invalid_argument>(
-      [] { parse_pose(YAML::Load("{position: [a,0,0], orientation: [1,0,0,0]}"), "pose"); }, "expected a number");
-  expect_error<std::invalid_argument>(
-      [] { parse_pose(YAML::Load("{position: [0,0,0], orientation: {w: 1, x: 0, y: 0}}"), "pose"); },
-      "pose.orientation.z: missing");
+  using E = std::invalid_argument;
+  expect_error<E>([] { pose_of("{position: [0,0,0], orientation: [0,0,0,0]}"); },
+                  "1: pose.orientation: quaternion [0, 0, 0, 0] has zero norm");
+  expect_error<E>([] { pose_of("{position: [0,0], orientation: [1,0,0,0]}"); },
+                  "1: pose.position: expected a list of 3 values, got 2");
+  expect_error<E>([] { pose_of("{position: [0,0,0], orientation: [1,0,0]}"); },
+                  "1: pose.orientation: expected a list of 4 values, got 3");
+  expect_error<E>([] { pose_of("{position: [0,0,0]}"); }, "pose.orientation: missing (required)");
+  expect_error<E>([] { pose_of("{position: [0,0,0], orientation: [1,0,0,0], scale: 2}"); },
+                  "1: pose.scale: unknown key (allowed: position, orientation, frame)");
+  expect_error<E>([] { pose_of("{position: [a,0,0], orientation: [1,0,0,0]}"); },
+                  "1: pose.position: expected a number, got 'a'");
+  expect_error<E>([] { pose_of("{position: [0,0,0], orientation: {w: 1, x: 0, y: 0}}"); },
+                  "1: pose.orientation.z: missing (required)");
+  expect_error<E>([] { pose_of("{position: [0,0,0], orientation: 1}"); },
+                  "1: pose.orientation: expected [qw, qx, qy, qz] or {w, x, y, z}");
+  expect_error<E>([] { pose_of("{position: [0,0,0], orientation: [1,0,0,0], frame: world}"); },
+                  "1: pose.frame: expected camera or body, got 'world'");
   TempDir dir;
-  write_text(dir / "p.yaml", "position: [0, 0, 0]\norientation: [0, 0, 0, 0]\n");
-  expect_error<std::invalid_argument>([&] { read_pose_file(dir / "p.yaml"); }, "p.yaml: pose.orientation");
+  const std::string p = (dir / "p.yaml").string();
+  write_text(p, "position: [0, 0, 0]\norientation: [0, 0, 0, 0]\n");
+  expect_error<E>([&] { read_pose_file(p); }, p + ":2: orientation: quaternion [0, 0, 0, 0] has zero norm");
   write_text(dir / "s.yaml", "position: [0, 0, 0\n");
-  expect_error<std::runtime_error>([&] { read_pose_file(dir / "s.yaml"); }, "YAML syntax error");
-  expect_error<std::runtime_error>([&] { read_pose_file(dir / "none.yaml"); }, "no such file");
+  expect_error<E>([&] { read_pose_file(dir / "s.yaml"); }, "s.yaml:1: YAML syntax error: ");
+  expect_error<E>([&] { read_pose_file(dir / "none.yaml"); }, "none.yaml: no such file");
 }
 
 TEST(PoseYaml, RoundTrip) {
   Eigen::Isometry3d t = camera_pose_from_yaw({1, -2, 0.5}, 0.7);
-  EXPECT_TRUE(parse_pose(pose_to_yaml(t), "pose").isApprox(t, 1e-12));
+  EXPECT_TRUE(parse_pose(ConfigSection(pose_to_yaml(t), "pose", "", 0)).isApprox(t, 1e-12));
 }
 
 const char* kConfig = R"(
@@ -94,26 +99,29 @@ TEST(Config, TableIDefaults) {
 
 TEST(Config, StrictKeysAndBadValues) {
   TempDir dir;
+  const std::string c = (dir / "c.yaml").string();
   auto fails = [&](const std::string& text, const std::string& needle) {
-    write_text(dir / "c.yaml", text);
-    expect_error<std::invalid_argument>([&] { load_map_config(dir / "c.yaml"); }, needle);
+    write_text(c, text);
+    expect_error<std::invalid_argument>([&] { load_map_config(c); }, needle);
   };
   const std::string grid = "grid: {min: [0, 0, 0], max: [1, 1, 1]}\n";
-  fails(grid + "robot: {max_rnage: 3}\n", "unknown key 'max_rnage' in section 'robot'");
-  fails(grid + "human: {occupancy: {p_hot: 0.7}}\n", "unknown key 'p_hot' in section 'human.occupancy'");
-  fails(grid + "planner: {}\n", "unknown top-level key 'planner'");
-  fails("grid: {min: [0, 0, 0], max: [1, 1, 1], resolution: 0}\n", "grid.resolution: must be a positive");
-  fails("grid: {min: [0, 0, 0], max: [1, -1, 1]}\n", "min 0 must be below max -1 on axis y");
-  fails("robot: {}\n", "section 'grid' is missing");
-  fails(grid + "human: {fov_fraction: 1.5}\n", "human.fov_fraction: must be in (0, 1]");
-  fails(grid + "robot: {camera: kinect}\n", "unknown camera model 'kinect'");
-  fails(grid + "robot: {camera: {width: 10, height: 10, fx: 5, hfov_deg: 60}}\n", "not both");
-  fails(grid + "robot: {no_return: zero}\n", "robot.no_return");
-  fails(grid + "robot: {occupancy: {p_hit: 0.3}}\n", "robot.occupancy");
-  fails(grid + "robot: {downsample: 1.5}\n", "robot.downsample: expected an integer");
-  fails(grid + "robot: {min_range: 6}\n", "min_range 6 must be in");
-  // Every message names the file.
-  fails(grid + "robot: {max_rnage: 3}\n", "c.yaml: ");
+  fails(grid + "robot: {max_rnage: 3}\n", c + ":2: robot.max_rnage: unknown key (allowed: camera, min_range, ");
+  fails(grid + "human:\n  occupancy: {p_hot: 0.7}\n", c + ":3: human.occupancy.p_hot: unknown key");
+  fails(grid + "planner: {}\n", c + ":2: planner: unknown top-level key (known: grid, human, robot)");
+  fails("grid: {min: [0, 0, 0], max: [1, 1, 1], resolution: 0}\n",
+        c + ":1: grid.resolution: must be a positive number, got 0");
+  fails("grid: {min: [0, 0, 0], max: [1, -1, 1]}\n", c + ":1: grid: min 0 must be below max -1 on axis y");
+  fails("robot: {}\n", c + ": grid: missing (required: min, max and optionally resolution)");
+  fails(grid + "human: {fov_fraction: 1.5}\n", c + ":2: human.fov_fraction: must be in (0, 1], got 1.5");
+  fails(grid + "robot: {camera: kinect}\n", c + ":2: robot.camera: unknown camera model 'kinect'");
+  fails(grid + "robot: {camera: {width: 10, height: 10, fx: 5, hfov_deg: 60}}\n",
+        c + ":2: robot.camera: give either fx, fy, cx, cy or hfov_deg, vfov_deg (not both)");
+  fails(grid + "robot: {camera: {width: 0, height: 10, hfov_deg: 60, vfov_deg: 40}}\n",
+        c + ":2: robot.camera: camera size must be positive");
+  fails(grid + "robot: {no_return: zero}\n", c + ":2: robot.no_return: expected ignore or max_range, got 'zero'");
+  fails(grid + "robot:\n  occupancy: {p_hit: 0.3}\n", c + ":3: robot.occupancy: p_hit must exceed 0.5, got 0.3");
+  fails(grid + "robot: {downsample: 1.5}\n", c + ":2: robot.downsample: expected an integer, got '1.5'");
+  fails(grid + "robot: {min_range: 6}\n", c + ":2: robot.min_range: must be in [0, max_range) = [0, 5), got 6");
 }
 
 TEST(Config, OtherLayersAddSections) {
@@ -122,13 +130,13 @@ TEST(Config, OtherLayersAddSections) {
   ConfigFile file(dir / "c.yaml");
   parse_map_config(file);
   EXPECT_THROW(file.finish(), std::invalid_argument);  // nobody read `planning` yet
-  const YAML::Node p = file.section("planning");
-  check_keys(p, "planning", {"rate_hz", "primitives"});
-  EXPECT_EQ(get_or(p, "planning", "primitives", 15), 21);
-  EXPECT_EQ(get_or(p, "planning", "horizon", 2.5), 2.5);
+  const ConfigSection p = file.section("planning");
+  p.check_keys({"rate_hz", "primitives"});
+  EXPECT_EQ(p.get("primitives", 15), 21);
+  EXPECT_EQ(p.get("horizon", 2.5), 2.5);
   EXPECT_NO_THROW(file.finish());
-  expect_error<std::invalid_argument>([&] { check_keys(p, "planning", {"rate_hz"}); },
-                                      "unknown key 'primitives' in section 'planning'");
+  expect_error<std::invalid_argument>([&] { p.check_keys({"rate_hz"}); },
+                                      "c.yaml:5: planning.primitives: unknown key (allowed: rate_hz)");
 }
 
 TEST(Observation, ResolvesPathsAndPoseFile) {
@@ -149,18 +157,24 @@ TEST(Observation, ResolvesPathsAndPoseFile) {
 
 TEST(Observation, Errors) {
   TempDir dir;
+  const std::string o = (dir / "o.yaml").string();
   auto fails = [&](const std::string& text, const std::string& needle) {
-    write_text(dir / "o.yaml", text);
-    expect_error<std::invalid_argument>([&] { read_observation_file(dir / "o.yaml"); }, needle);
+    write_text(o, text);
+    expect_error<std::invalid_argument>([&] { read_observation_file(o); }, needle);
   };
   const std::string pose = "pose: {position: [0, 0, 0], orientation: [1, 0, 0, 0]}\n";
-  fails(pose, "exactly one of 'cloud' and 'depth' (neither");
+  fails(pose, o + ": give exactly one of 'cloud' and 'depth' (neither given)");
   fails(pose + "cloud: a.ply\ndepth: b.png\n", "(both given)");
-  fails(pose + "cloud: a.ply\ncolour: red\n", "unknown key 'colour'");
-  fails("cloud: a.ply\n", "pose: missing");
-  fails(pose + "cloud: a.ply\nsensor: dog\n", "sensor: must be human or robot");
-  fails(pose + "depth: a.png\ndepth_scale: -1\n", "depth_scale: must be a positive");
-  fails("pose: {position: [0, 0, 0], orientation: [0, 0, 0, 0]}\ncloud: a.ply\n", "zero norm");
+  fails(pose + "cloud: a.ply\ncolour: red\n", o + ":3: colour: unknown key (allowed: sensor, pose, ");
+  fails("cloud: a.ply\n", o + ": pose: missing (required)");
+  fails(pose + "cloud: a.ply\nsensor: dog\n", o + ":3: sensor: expected human or robot, got 'dog'");
+  fails(pose + "depth: a.png\ndepth_scale: -1\n", o + ":3: depth_scale: must be a positive number, got -1");
+  fails(pose + "cloud: a.ply\ndepth_scale: 1\n", o + ":3: depth_scale: only meaningful with 'depth'");
+  fails("cloud: a.ply\npose: {position: [0, 0, 0], orientation: [0, 0, 0, 0]}\n",
+        o + ":2: pose.orientation: quaternion [0, 0, 0, 0] has zero norm");
+  // A pose file's errors name the pose file.
+  write_text(dir / "bad_pose.yaml", "position: [0, 0, 0]\norientation: [1, 0, 0]\n");
+  fails("pose: bad_pose.yaml\ncloud: a.ply\n", "bad_pose.yaml:2: orientation: expected a list of 4 values, got 3");
 }
 
 TEST(Observation, CloudToWorldDropsCloseKeepsNan) {

@@ -1,9 +1,9 @@
 // ObjectiveParams defaults, validation and the strict YAML section.
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 
+#include "coexplore/base/config_file.h"
 #include "coexplore/objective/params.h"
 
 namespace coexplore {
@@ -17,6 +17,8 @@ std::string error_of(const std::function<void()>& f) {
   }
   return "<no error>";
 }
+
+ConfigSection objective(const std::string& text) { return ConfigSection::from_string(text, "objective"); }
 
 TEST(ObjectiveParams, TableIDefaults) {
   const ObjectiveParams p;
@@ -61,7 +63,7 @@ TEST(ObjectiveParams, ValidationNamesTheBadValue) {
 }
 
 TEST(ObjectiveParams, ParsesYamlSection) {
-  const YAML::Node n = YAML::Load(
+  const ConfigSection n = objective(
       "alpha_roi: 0.2\nalpha_pa: 0.05\nrange_sigma: 0.05\ncsqmi_band_sigmas: .inf\n"
       "ray_spacing: 0.04\nmax_range: 2\nplanar_beams: 90\nclamp_p_min: 0.2\nclamp_p_max: 0.9\n"
       "clamped_cells_certain: false\n");
@@ -77,24 +79,24 @@ TEST(ObjectiveParams, ParsesYamlSection) {
   EXPECT_EQ(p.clamp_p_max, 0.9);
   EXPECT_FALSE(p.clamped_cells_certain);
   // Missing section: defaults; a partial section keeps the other defaults.
-  EXPECT_EQ(parse_objective_params(YAML::Node()).alpha_pa, 0.15);
-  EXPECT_EQ(parse_objective_params(YAML::Load("alpha_pa: 0.3")).alpha_roi, 0.10);
+  EXPECT_EQ(parse_objective_params(objective("")).alpha_pa, 0.15);
+  EXPECT_EQ(parse_objective_params(objective("alpha_pa: 0.3")).alpha_roi, 0.10);
 }
 
 TEST(ObjectiveParams, YamlErrorsNameTheKeyOrValue) {
-  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("alpha_ro: 0.2")); }).find("'objective.alpha_ro'"),
+  EXPECT_NE(error_of([] { parse_objective_params(objective("alpha_ro: 0.2")); })
+                .find("1: objective.alpha_ro: unknown key (allowed: alpha_roi, "),
             std::string::npos);
-  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("alpha_roi: lots")); }).find("'lots'"),
+  EXPECT_EQ(error_of([] { parse_objective_params(objective("alpha_pa: 0.1\nalpha_roi: lots")); }),
+            "2: objective.alpha_roi: expected a number, got 'lots'");
+  EXPECT_EQ(error_of([] { parse_objective_params(objective("range_sigma: -1")); }),
+            "objective: range_sigma must be positive, got -1");
+  EXPECT_EQ(error_of([] { parse_objective_params(objective("clamped_cells_certain: maybe")); }),
+            "1: objective.clamped_cells_certain: expected true or false, got 'maybe'");
+  EXPECT_NE(error_of([] { parse_objective_params(objective("clamp_p_max: 0.4")); }).find("clamp_p_max"),
             std::string::npos);
-  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("range_sigma: -1")); }).find("got -1"),
-            std::string::npos);
-  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("clamped_cells_certain: maybe")); })
-                .find("objective.clamped_cells_certain: expected true or false, got 'maybe'"),
-            std::string::npos);
-  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("clamp_p_max: 0.4")); }).find("clamp_p_max"),
-            std::string::npos);
-  EXPECT_NE(error_of([] { parse_objective_params(YAML::Load("[1, 2]")); }).find("must be a map"),
-            std::string::npos);
+  EXPECT_EQ(error_of([] { parse_objective_params(objective("[1, 2]")); }),
+            "1: objective: expected a map of settings, got a list");
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ void expect_error_mentioning(const std::string& doc, const std::string& word) {
 }
 
 TEST(PlanningYaml, EmptySectionIsPaperSim) {
-  const PlannerConfig c = planner_config_from_yaml(YAML::Node());
+  const PlannerConfig c = planner_config_from_yaml(ConfigSection::from_string("", "planning"));
   EXPECT_EQ(c.primitives.num_forward(), 21u);
   EXPECT_DOUBLE_EQ(c.planning_rate_hz, 1.0);
 }
@@ -71,7 +71,7 @@ TEST(PlanningYaml, RoundTrip) {
   c.collision.unknown = UnknownPolicy::kFree;
   c.planning_rate_hz = 1.5;
   c.when_uninformative = UninformativePolicy::kTurn;
-  const PlannerConfig d = planner_config_from_yaml(YAML::Load(planner_config_to_yaml(c)));
+  const PlannerConfig d = planner_config_from_yaml(ConfigSection::from_string(planner_config_to_yaml(c), "planning"));
   EXPECT_EQ(d.primitives.yaw_rates, c.primitives.yaw_rates);
   EXPECT_EQ(d.primitives.vertical_speeds, c.primitives.vertical_speeds);
   EXPECT_EQ(d.primitives.v_max, c.primitives.v_max);
@@ -84,20 +84,35 @@ TEST(PlanningYaml, RoundTrip) {
 }
 
 TEST(PlanningYaml, StrictKeysAndValues) {
-  expect_error_mentioning("planning: {planing_rate_hz: 1}", "planning.planing_rate_hz");
-  expect_error_mentioning("planning: {when_uninformative: wander}", "wander");
-  expect_error_mentioning("planning: {primitives: {vmax: 1}}", "planning.primitives.vmax");
-  expect_error_mentioning("planning: {collision: {radius: 1}}", "planning.collision.radius");
-  expect_error_mentioning("planning: {primitives: {v_max: fast}}", "planning.primitives.v_max");
-  expect_error_mentioning("planning: {primitives: {v_max: 0}}", "v_max");
-  expect_error_mentioning("planning: {primitives: {yaw_rates: []}}", "yaw_rates");
+  expect_error_mentioning("planning: {planing_rate_hz: 1}",
+                          "1: planning.planing_rate_hz: unknown key (allowed: preset, planning_rate_hz, ");
+  expect_error_mentioning("planning:\n  when_uninformative: wander",
+                          "2: planning.when_uninformative: expected straight, turn or toward_roi, got 'wander'");
+  expect_error_mentioning("planning: {primitives: {vmax: 1}}", "1: planning.primitives.vmax: unknown key");
+  expect_error_mentioning("planning: {collision: {radius: 1}}", "1: planning.collision.radius: unknown key");
+  expect_error_mentioning("planning:\n  primitives:\n    v_max: fast",
+                          "3: planning.primitives.v_max: expected a number, got 'fast'");
+  expect_error_mentioning("planning:\n  primitives:\n    v_max: 0", "2: planning.primitives: primitives.v_max");
+  expect_error_mentioning("planning: {primitives: {yaw_rates: []}}", "1: planning.primitives: primitives.yaw_rates");
+  expect_error_mentioning("planning: {primitives: {yaw_rates: [0, x]}}",
+                          "1: planning.primitives.yaw_rates: expected a number, got 'x'");
   expect_error_mentioning("planning: {primitives: {duration: -1}}", "duration");
-  expect_error_mentioning("planning: {collision: {unknown: maybe}}", "maybe");
-  expect_error_mentioning("planning: {collision: {safety_margin: -0.1}}", "collision.safety_margin");
-  expect_error_mentioning("planning: {preset: paper_x}", "paper_x");
-  expect_error_mentioning("planning: {primitives: 3}", "planning.primitives");
-  expect_error_mentioning("other: {}", "planning");
-  expect_error_mentioning("planning: [", "YAML");
+  expect_error_mentioning("planning: {collision: {unknown: maybe}}",
+                          "1: planning.collision.unknown: expected blocked or free, got 'maybe'");
+  expect_error_mentioning("planning: {collision: {safety_margin: -0.1}}",
+                          "1: planning.collision: collision.safety_margin must be finite and >= 0");
+  expect_error_mentioning("planning: {preset: paper_x}",
+                          "1: planning.preset: expected paper_sim or paper_hw, got 'paper_x'");
+  expect_error_mentioning("planning: {primitives: 3}", "1: planning.primitives: expected a map of settings, got '3'");
+  expect_error_mentioning("other: {}", "planning: missing (required)");
+  expect_error_mentioning("planning: [", "1: YAML syntax error: ");
+}
+
+TEST(PlanningYaml, DefaultPresetIsTheBaseUnlessTheSectionNamesOne) {
+  const ConfigSection hw = ConfigSection::from_string("planning_rate_hz: 1", "planning");
+  EXPECT_EQ(planner_config_from_yaml(hw, "paper_hw").primitives.num_forward(), 15u);
+  const ConfigSection sim = ConfigSection::from_string("preset: paper_sim", "planning");
+  EXPECT_EQ(planner_config_from_yaml(sim, "paper_hw").primitives.num_forward(), 21u);
 }
 
 }  // namespace

@@ -103,20 +103,33 @@ TEST_F(WorldFile, ErrorsNameTheProblem) {
   write("garbage.obj", "this is not a mesh\x01\x02\n");
   write("garbage.yaml", yaml("garbage.obj", pose));
   EXPECT_NE(error_of<std::exception>((dir_ / "garbage.yaml").string()).find("garbage.obj"), std::string::npos);
+  const std::string outside_yaml = (dir_ / "outside.yaml").string();
   write("outside.yaml", yaml("room.obj", "  position: [50, 2, 1.6]\n  yaw: 0\n"));
-  const std::string outside = error_of<std::invalid_argument>((dir_ / "outside.yaml").string());
-  EXPECT_NE(outside.find("outside the map box"), std::string::npos) << outside;
+  EXPECT_EQ(error_of<std::invalid_argument>(outside_yaml),
+            outside_yaml + ":5: human.position: (50, 2, 1.6) lies outside the map box (0, 0, 0) - (10, 8, 3)");
   write("typo.yaml", yaml("room.obj", pose, "resolutoin: 0.3\n"));
-  EXPECT_NE(error_of<std::invalid_argument>((dir_ / "typo.yaml").string()).find("resolutoin"), std::string::npos);
+  EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "typo.yaml").string()),
+            (dir_ / "typo.yaml").string() + ":7: resolutoin: unknown key (allowed: name, description, mesh, mesh_scale, "
+            "box, resolution, human, human_range, human_fov_fraction)");
   write("both.yaml", yaml("room.obj", pose + "  quaternion: [1, 0, 0, 0]\n"));
-  EXPECT_NE(error_of<std::invalid_argument>((dir_ / "both.yaml").string()).find("not both"), std::string::npos);
+  EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "both.yaml").string()),
+            (dir_ / "both.yaml").string() + ":4: human: give yaw or quaternion, not both");
   write("nobox.yaml", "mesh: room.obj\nhuman: {position: [1, 1, 1]}\n");
-  EXPECT_NE(error_of<std::invalid_argument>((dir_ / "nobox.yaml").string()).find("box"), std::string::npos);
+  EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "nobox.yaml").string()),
+            (dir_ / "nobox.yaml").string() + ": box.min: missing (required)");
+  // yaml-cpp's own errors come out in the same format, naming file and key.
+  write("name.yaml", "name: {a: 1}\nmesh: room.obj\n");
+  EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "name.yaml").string()),
+            (dir_ / "name.yaml").string() + ":1: name: expected a string, got a map");
+  write("list.yaml", "mesh: [a, b]\n");
+  EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "list.yaml").string()),
+            (dir_ / "list.yaml").string() + ":1: mesh: expected a string, got a list");
   write("bad.yaml", "mesh: [unclosed\n");
-  EXPECT_NE(error_of<std::runtime_error>((dir_ / "bad.yaml").string()).find("cannot parse"), std::string::npos);
-  EXPECT_NE(error_of<std::runtime_error>((dir_ / "absent.yaml").string()).find("does not exist"),
-            std::string::npos);
-  for (const char* f : {"missing", "empty", "garbage", "outside", "typo", "both", "nobox", "bad"}) {
+  EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "bad.yaml").string()),
+            (dir_ / "bad.yaml").string() + ":1: YAML syntax error: end of sequence flow not found");
+  EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "absent.yaml").string()),
+            (dir_ / "absent.yaml").string() + ": no such file");
+  for (const char* f : {"missing", "empty", "garbage", "outside", "typo", "both", "nobox", "name", "list", "bad"}) {
     EXPECT_EQ(error_of<std::exception>((dir_ / (std::string(f) + ".yaml")).string()).find('\n'), std::string::npos)
         << f;
   }
