@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <stdexcept>
 
 namespace coexplore::cli {
@@ -38,11 +39,13 @@ void run_python_script(const std::string& python, const fs::path& script, const 
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(fmt::format("{}: cannot start {} (fork failed)", script.string(), python));
   if (pid == 0) {
-    execv(argv[0], argv.data());
+    execvp(argv[0], argv.data());  // a bare interpreter name is looked up on PATH
     _exit(127);
   }
   int status = 0;
-  if (waitpid(pid, &status, 0) < 0) throw std::runtime_error(fmt::format("{}: waitpid failed", script.string()));
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error(fmt::format("{}: waitpid failed", script.string()));
+  }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw std::runtime_error(fmt::format("{}: {} exited with status {}", script.string(), python,
                                          WIFEXITED(status) ? WEXITSTATUS(status) : -1));

@@ -14,7 +14,8 @@ namespace coexplore::cli {
 /// build inside the source tree), else in the working directory.
 std::optional<std::filesystem::path> find_python_script(const std::string& name);
 
-/// Runs `python script args...` without a shell and waits for it. Throws
+/// Runs `python script args...` without a shell (`python` is looked up on
+/// PATH unless it is a path) and waits for it. Throws
 /// std::runtime_error naming the script when it cannot start or fails.
 void run_python_script(const std::string& python, const std::filesystem::path& script,
                        const std::vector<std::string>& args);

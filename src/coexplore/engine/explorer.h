@@ -8,8 +8,12 @@
 // reference_state(), config()) may be called from several threads at once,
 // but not while a non-const member runs; calls that change the engine
 // (add_human_view, add_robot_frame, plan, reset) must be serialised by the
-// caller. plan() itself scores the candidates on oneTBB's threads, with a
-// result that does not depend on their number.
+// caller (a ROS node holds one mutex around them). plan() runs on the
+// calling thread.
+//
+// Time: each stream (human views, robot frames, plans) must not go back in
+// time, but the streams are independent, so a depth frame stamped just before
+// the last plan (sensor latency) is still fused.
 
 #include <Eigen/Geometry>
 #include <filesystem>
@@ -91,25 +95,29 @@ class Explorer {
                              std::span<const Eigen::Vector3f> points, PointFrame frame = PointFrame::kCamera);
   /// The same from a depth image of `camera` (metres; 0 = no return, handled
   /// by the human sensor's no-return policy). The ROI uses this camera's
-  /// intrinsics and range.
+  /// intrinsics; its max range must be the configured human sensor's.
   FrameReport add_human_view(double t, const Eigen::Isometry3d& world_from_camera, const DepthImage& depth,
                              const DepthCamera& camera);
   /// A robot depth frame at time t, fused into the map. Requires a human view first.
   FrameReport add_robot_frame(double t, const Eigen::Isometry3d& world_from_camera,
                               std::span<const Eigen::Vector3f> points, PointFrame frame = PointFrame::kCamera);
-  /// The same from a depth image of `camera`.
+  /// The same from a depth image of `camera`, whose max range must be the
+  /// configured robot sensor's.
   FrameReport add_robot_frame(double t, const Eigen::Isometry3d& world_from_camera, const DepthImage& depth,
                               const DepthCamera& camera);
 
   /// Chooses the next motion from `state` at time t (METHOD.md §8) and commits
-  /// to it. Requires a human view first; `state` must be finite and inside the map.
+  /// to it. Requires a human view first; `state` must be finite and inside the
+  /// map. Pass reference_state(t) while flying a plan: it carries the
+  /// accelerations the next primitive starts from. Replan within the chosen
+  /// primitive's duration: only that much of the motion was checked.
   Plan plan(double t, const RobotState& state);
 
   /// The committed primitive and the time it started, if any plan was made.
   const MotionPrimitive* committed() const { return committed_.get(); }
   double committed_since() const { return committed_t_; }
-  /// The committed motion's reference state at time t (held at its end after
-  /// its duration). Throws std::logic_error before the first plan.
+  /// The committed motion's reference state at time t; after its duration,
+  /// its end pose at rest. Throws std::logic_error before the first plan.
   RobotState reference_state(double t) const;
 
   /// Read access to the shared map and what the engine is made of.
@@ -122,7 +130,7 @@ class Explorer {
   /// True when `p` lies in the union of the views' frusta.
   bool roi_contains(const Eigen::Vector3d& p) const;
   /// The time of the newest input, or nullopt before any.
-  std::optional<double> last_time() const { return last_t_; }
+  std::optional<double> last_time() const;
 
   /// map_stats_json of the map plus the engine's frame totals.
   nlohmann::json stats() const;
@@ -130,21 +138,24 @@ class Explorer {
   /// `coexplore map` does; `extra` keys are merged into stats.json.
   void save(const std::filesystem::path& dir, const nlohmann::json& extra = nlohmann::json::object()) const;
 
-  /// Forgets every input: an empty map, no ROI, no committed motion.
+  /// Forgets every input: an empty map, no ROI, no committed motion. A
+  /// reference from map() is invalid afterwards; a failed reset changes nothing.
   void reset();
 
  private:
   struct SensorTotals {
     int64_t frames = 0, points = 0, rays = 0, hits = 0, no_return = 0;
   };
-  void check_time(double t, const char* call) const;
+  enum Stream { kHuman, kRobot, kPlan };
+  void check_time(double t, Stream stream, const char* call) const;
+  void check_camera(const DepthCamera& camera, const SensorConfig& sensor, const char* call) const;
   void check_pose(const Eigen::Isometry3d& world_from_camera, const char* call) const;
   // Checks every point is finite; world-frame points pass through, camera-frame
   // ones are transformed into world_.
   std::span<const Eigen::Vector3f> to_world(const Eigen::Isometry3d& world_from_camera,
                                             std::span<const Eigen::Vector3f> points, PointFrame frame,
                                             const char* call);
-  FrameReport fuse(double t, const Eigen::Isometry3d& world_from_camera, std::span<const Eigen::Vector3f> world,
+  FrameReport fuse(const Eigen::Isometry3d& world_from_camera, std::span<const Eigen::Vector3f> world,
                    const ScanOptions& options, SensorTotals& totals);
   FrameReport human_view(double t, const Eigen::Isometry3d& world_from_camera, const DepthCamera& camera,
                          std::span<const Eigen::Vector3f> world_points);
@@ -159,9 +170,9 @@ class Explorer {
   std::vector<RoiFrustum> roi_views_;
   std::unique_ptr<MotionPrimitive> committed_;
   double committed_t_ = 0.0;
-  std::optional<double> last_t_;
+  std::optional<double> last_t_[3];  // per Stream
   SensorTotals human_totals_, robot_totals_;
-  std::vector<Eigen::Vector3f> world_;  // a frame's world-frame points, reused frame after frame
+  std::vector<Eigen::Vector3f> world_;  // a frame's world-frame points (camera-frame input transformed)
   int64_t plans_ = 0;
 };
 

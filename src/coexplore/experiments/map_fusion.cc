@@ -46,6 +46,8 @@ FusedObservation fuse_one(Explorer& explorer, const ObservationSpec& spec, const
 
 nlohmann::json FusedMap::stats() const {
   nlohmann::json j = explorer->stats();
+  j.erase("objective");  // the map job plans nothing
+  j.erase("plans");
   j["skipped_nonfinite"] = skipped_nonfinite;
   nlohmann::json obs = nlohmann::json::array();
   for (const FusedObservation& o : observations) {
@@ -70,6 +72,7 @@ FusedMap fuse_observations(const MapConfig& config, const ObservationSpec& human
 
   ExplorerConfig engine;
   engine.map = config;
+  engine.objective.max_range = config.robot.camera.max_range();  // the one range (DECISIONS.md, Engine)
   engine.always_update_distance = true;
   FusedMap map{std::make_unique<Explorer>(engine, "oavi"), {}, 0};
   for (size_t k = 0; k < scans.size(); ++k) {

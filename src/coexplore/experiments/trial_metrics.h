@@ -11,14 +11,14 @@
 namespace coexplore {
 
 /// Fraction of the seconds after the robot first entered the ROI that it spent
-/// inside it. The second of entry starts the count; each later second adds
-/// one, and one more inside when the robot is inside then.
+/// inside it. Every row from the entry on counts one second, and one inside
+/// when the robot is inside then; the t = 0 row never counts.
 class RoiDwell {
  public:
   /// One row: whether the robot is inside the ROI; `first` for the t = 0 row,
   /// which can start the count but never adds to it.
   void add_second(bool inside, bool first);
-  /// 0 when the robot never entered (or entered in the last second).
+  /// 0 when the robot never entered (or only at t = 0 and no row followed).
   double fraction() const { return since_entry_ > 0 ? double(inside_) / since_entry_ : 0.0; }
 
  private:

@@ -38,19 +38,21 @@ std::vector<Eigen::Vector3f> wall_points(const DepthCamera& camera, double depth
 }
 
 struct MapSnapshot {
-  std::vector<float> log_odds;
+  std::vector<float> log_odds, distance;
   std::vector<uint8_t> flags;
   double map_bits, roi_bits;
 };
 
 MapSnapshot snapshot(const OccupancyGrid& m) {
   return {std::vector<float>(m.log_odds_data(), m.log_odds_data() + m.num_cells()),
+          std::vector<float>(m.distance_data(), m.distance_data() + m.num_cells()),
           std::vector<uint8_t>(m.flags_data(), m.flags_data() + m.num_cells()), m.map_entropy_bits(),
           m.roi_entropy_bits()};
 }
 
 void expect_same(const MapSnapshot& a, const MapSnapshot& b) {
   EXPECT_EQ(a.log_odds, b.log_odds);
+  EXPECT_EQ(a.distance, b.distance);
   EXPECT_EQ(a.flags, b.flags);
   EXPECT_EQ(a.map_bits, b.map_bits);
   EXPECT_EQ(a.roi_bits, b.roi_bits);
@@ -133,6 +135,24 @@ TEST_F(ExplorerTest, PlanCommitsToTheChosenPrimitiveAndSamplesIt) {
   EXPECT_EQ(ex.stats()["plans"], 1);
 }
 
+TEST_F(ExplorerTest, TrajectoryReachesThePrimitivesEndAndTheRobotHoversAfterIt) {
+  ExplorerConfig c = config;
+  c.planner.primitives.duration = 2.05;  // not a whole number of 0.1 s periods
+  Explorer odd(c, "oavi");
+  odd.add_human_view(0.0, human, wall_points(c.map.human.camera, 4.0));
+  const Plan p = odd.plan(3.0, RobotState::At(kHuman + Eigen::Vector3d(0.5, 0, 0), 0.0));
+  ASSERT_EQ(p.trajectory.size(), 22u);  // 3.0, 3.1, ..., 5.0 and the end at 5.05
+  EXPECT_DOUBLE_EQ(p.trajectory[10].t, 4.0);
+  EXPECT_DOUBLE_EQ(p.trajectory.back().t, 3.0 + 2.05);
+  EXPECT_EQ(p.trajectory.back().position, p.chosen().end_state().position);
+  EXPECT_EQ(odd.reference_state(4.5).position, p.chosen().state_at(1.5).position);
+  const RobotState after = odd.reference_state(9.0);
+  EXPECT_EQ(after.position, p.chosen().end_state().position);
+  EXPECT_EQ(after.yaw, p.chosen().end_state().yaw);
+  EXPECT_EQ(after.v_x, 0.0);
+  EXPECT_EQ(after.yaw_rate, 0.0);
+}
+
 TEST_F(ExplorerTest, RobotFrameOrPlanBeforeAnyHumanViewIsRefused) {
   const auto pts = wall_points(config.map.robot.camera, 3.0);
   EXPECT_THROW(ex.add_robot_frame(0.0, human, pts), std::logic_error);
@@ -156,9 +176,22 @@ TEST_F(ExplorerTest, BadInputThrowsAndLeavesTheMapUnchanged) {
     }
     expect_same(before, snapshot(ex.map()));
   };
-  expect_refused([&] { ex.add_robot_frame(4.0, human, pts); }, "older than the last input");
-  expect_refused([&] { ex.add_human_view(4.0, human, pts); }, "older than the last input");
-  expect_refused([&] { ex.plan(4.0, RobotState::At(kHuman, 0.0)); }, "older than the last input");
+  expect_refused([&] { ex.add_robot_frame(4.0, human, pts); }, "older than the last robot frame (5 s)");
+  expect_refused([&] { ex.add_human_view(-1.0, human, pts); }, "older than the last human view (0 s)");
+  ex.plan(5.0, RobotState::At(kHuman + Eigen::Vector3d(0.5, 0, 0), 0.0));
+  expect_refused([&] { ex.plan(4.0, RobotState::At(kHuman, 0.0)); }, "older than the last plan (5 s)");
+  // The streams keep their own clocks: a frame stamped before the last plan is fused.
+  Explorer late(config, "oavi");
+  late.add_human_view(0.0, human, pts);
+  late.plan(2.0, RobotState::At(kHuman + Eigen::Vector3d(0.5, 0, 0), 0.0));
+  EXPECT_NO_THROW(late.add_robot_frame(1.9, human, pts));
+  // A depth camera of another range than the configured sensor's would turn its
+  // zero pixels into hits: refused.
+  const DepthCamera short_cam = DepthCamera::D455(3.0, 16);
+  DepthImage img{short_cam.intrinsics().width, short_cam.intrinsics().height, {}};
+  img.depth.assign(static_cast<size_t>(img.width) * img.height, 0.0f);
+  expect_refused([&] { ex.add_robot_frame(6.0, human, img, short_cam); }, "differs from the configured sensor's (5 m)");
+  expect_refused([&] { ex.add_human_view(6.0, human, img, short_cam); }, "differs from the configured sensor's (6 m)");
   expect_refused([&] { ex.add_robot_frame(std::nan(""), human, pts); }, "not finite");
   Eigen::Isometry3d outside = camera_pose_from_yaw({-1.0, 6.0, 1.5}, 0.0);
   expect_refused([&] { ex.add_robot_frame(6.0, outside, pts); }, "outside the map");
@@ -167,7 +200,7 @@ TEST_F(ExplorerTest, BadInputThrowsAndLeavesTheMapUnchanged) {
   nan_pose.translation().x() = std::numeric_limits<double>::quiet_NaN();
   expect_refused([&] { ex.add_robot_frame(6.0, nan_pose, pts); }, "pose is not finite");
   Eigen::Isometry3d sheared = human;
-  sheared.linear()(0, 1) += 0.5;
+  sheared.linear()(0, 1) += 0.01;
   expect_refused([&] { ex.add_robot_frame(6.0, sheared, pts); }, "not a rotation");
   auto bad = pts;
   bad[7].y() = std::numeric_limits<float>::infinity();
@@ -175,19 +208,30 @@ TEST_F(ExplorerTest, BadInputThrowsAndLeavesTheMapUnchanged) {
   expect_refused([&] { ex.add_human_view(6.0, human, bad); }, "point 7");
   expect_refused([&] { ex.plan(6.0, RobotState::At({-5, 6, 1.5}, 0.0)); }, "outside");
   // A refused call does not advance the clock either.
-  EXPECT_EQ(ex.last_time(), 5.0);
+  EXPECT_EQ(ex.last_time(), 5.0);  // the newest input, over every stream
   EXPECT_EQ(ex.roi_views().size(), 1u);
+  // A recorded quaternion with four decimals is a rotation within the tolerance.
+  Eigen::Isometry3d recorded = human;
+  recorded.linear() = Eigen::Quaterniond(0.5001, -0.5, 0.5, -0.5).toRotationMatrix();
+  EXPECT_NO_THROW(ex.add_robot_frame(6.0, recorded, pts));
 }
 
 TEST_F(ExplorerTest, ResetForgetsEverything) {
   view();
   ex.plan(0.0, RobotState::At(kHuman + Eigen::Vector3d(0.5, 0, 0), 0.0));
+  const MapSnapshot first = snapshot(ex.map());
   ex.reset();
   EXPECT_EQ(ex.map().counts().unknown, ex.map().num_cells());
   EXPECT_EQ(ex.map().counts().roi, 0);
   EXPECT_EQ(ex.committed(), nullptr);
+  EXPECT_TRUE(ex.roi_views().empty());
   EXPECT_FALSE(ex.last_time().has_value());
+  EXPECT_EQ(ex.stats()["human_views"]["frames"], 0);
+  EXPECT_EQ(ex.stats()["plans"], 0);
   EXPECT_THROW(ex.plan(0.0, RobotState::At(kHuman, 0.0)), std::logic_error);
+  // The same view after a reset builds the same map as the first time.
+  view();
+  expect_same(first, snapshot(ex.map()));
 }
 
 TEST(ExplorerConfigTest, UnknownObjectiveIsRefused) {

@@ -113,3 +113,20 @@ TEST(SimpleScene, RoleMismatchAndNoPartialOutput) {
 
 }  // namespace
 }  // namespace coexplore
+
+namespace coexplore {
+namespace {
+
+// A robot range other than the default 5 m (paper_hw's 2 m) is fused as
+// configured: the engine's one range follows the robot sensor.
+TEST(SimpleScene, ShortRangeRobotFuses) {
+  MapConfig config = scene_config();
+  config.robot.camera = DepthCamera::D455(2.0, config.robot.camera.downsample());
+  const FusedMap map = fuse_observations(config, read_observation_file(kScene / "human.yaml"),
+                                         {read_observation_file(kScene / "robot.yaml")});
+  EXPECT_EQ(map.observations.size(), 2u);
+  EXPECT_FALSE(map.stats().contains("objective"));
+}
+
+}  // namespace
+}  // namespace coexplore
