@@ -1,7 +1,7 @@
 #pragma once
-// Four-lane vectors of doubles and 64-bit integers (GCC vector extensions) for
-// the inner loops of ray walks and objectives, and the run-time choice of their
-// AVX2 builds.
+// Two- and four-lane vectors of doubles and 64-bit integers (GCC vector
+// extensions) for the inner loops of voxel walks and objectives, and the
+// run-time choice of their AVX2 builds.
 //
 // GCC lowers each vector operation lane by lane to what the target has: one
 // AVX2 instruction in a function marked [[gnu::target("avx2")]], scalar or
@@ -19,6 +19,8 @@
 
 namespace coexplore::simd {
 
+using f64x2 = double __attribute__((vector_size(16)));
+using i64x2 = int64_t __attribute__((vector_size(16)));
 using f64x4 = double __attribute__((vector_size(32)));
 using i64x4 = int64_t __attribute__((vector_size(32)));
 
@@ -29,20 +31,35 @@ using i64x4 = int64_t __attribute__((vector_size(32)));
   return r;
 }
 
+/// Stores every lane of v (a vector or a scalar) at p, p + 1, ... (no alignment needed).
+template <class V, class T>
+[[gnu::always_inline]] inline void store_lanes(T* p, V v) {
+  static_assert(sizeof(V) % sizeof(T) == 0);
+  std::memcpy(p, &v, sizeof v);
+}
+
 /// Stores four lanes at p (no alignment needed).
 template <class V, class T>
 [[gnu::always_inline]] inline void store4(T* p, V v) {
   static_assert(sizeof(V) == 4 * sizeof(T));
-  std::memcpy(p, &v, sizeof v);
+  store_lanes(p, v);
 }
 
-/// True when this build dispatches to AVX2 code at run time (x86-64 built
-/// without -mavx2); elsewhere the vector code is built for the target itself.
+// COEXPLORE_DISPATCH_AVX2 is 1 when this build dispatches to AVX2 code at run
+// time (x86-64 built without -mavx2); elsewhere the vector code is built for
+// the target itself. COEXPLORE_TARGET_AVX2 marks the AVX2 build of a function
+// that is chosen with use_avx2(): on a dispatching build it compiles the
+// function for AVX2, elsewhere it adds nothing (use_avx2() is then false).
 #if defined(__x86_64__) && !defined(__AVX2__)
-inline constexpr bool kDispatchAvx2 = true;
+#define COEXPLORE_DISPATCH_AVX2 1
+#define COEXPLORE_TARGET_AVX2 [[gnu::target("avx2")]]
 #else
-inline constexpr bool kDispatchAvx2 = false;
+#define COEXPLORE_DISPATCH_AVX2 0
+#define COEXPLORE_TARGET_AVX2
 #endif
+
+/// True when this build dispatches to AVX2 code at run time (COEXPLORE_DISPATCH_AVX2).
+inline constexpr bool kDispatchAvx2 = COEXPLORE_DISPATCH_AVX2 != 0;
 
 /// Whether the AVX2 builds run: true on a CPU with AVX2 unless set_avx2(false).
 bool use_avx2();

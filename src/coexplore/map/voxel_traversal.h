@@ -1,12 +1,14 @@
 #pragma once
-// Exact voxel traversal of a segment through a GridGeometry (Amanatides & Woo,
-// "A Fast Voxel Traversal Algorithm for Ray Tracing", 1987).
+// Exact voxel traversal of a segment through a GridGeometry, clipped to the
+// grid box: the general entry point of the voxel walk (voxel_walk.h), with a
+// visitor per cell.
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "coexplore/map/grid_geometry.h"
+#include "coexplore/map/voxel_walk.h"
 
 namespace coexplore {
 
@@ -25,7 +27,6 @@ inline void traverse_segment(const GridGeometry& g, const Eigen::Vector3d& start
   const Eigen::Vector3d d = end - start;
   const Eigen::Vector3d lo = g.min();
   const Eigen::Vector3d hi = g.max();
-  const double res = g.resolution();
   // Clip the segment's parameter range [0, 1] to the box (slab method).
   double t0 = 0.0, t1 = 1.0;
   for (int a = 0; a < 3; ++a) {
@@ -56,43 +57,26 @@ inline void traverse_segment(const GridGeometry& g, const Eigen::Vector3d& start
     }
   }
 
-  int step[3];
-  double t_max[3], t_delta[3];
-  const auto strides = g.strides();
-  int64_t idx_step[3];
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] > 0.0) {
-      step[a] = 1;
-      t_max[a] = (lo[a] + (c[a] + 1) * res - start[a]) / d[a];
-      t_delta[a] = res / d[a];
-    } else if (d[a] < 0.0) {
-      step[a] = -1;
-      t_max[a] = (lo[a] + c[a] * res - start[a]) / d[a];
-      t_delta[a] = -res / d[a];
-    } else {
-      step[a] = 0;
-      t_max[a] = kInf;
-      t_delta[a] = kInf;
-    }
-    if (end_inside && c[a] == last[a]) t_max[a] = kInf;  // nothing left along this axis
-    idx_step[a] = step[a] * strides[a];
-  }
-  int64_t idx = g.linear(c);
+  // The shared walk (voxel_walk.h): steered to the end cell when the end is
+  // inside, bounded by the grid otherwise. The cell comes from the offsets
+  // from cell (0, 0, 0).
+  const VoxelWalk w = begin_voxel_walk(g, c, start, d, end_inside ? &last : nullptr, CellIndex::Zero());
+  const VoxelWalk* const one[1] = {&w};
+  walk::Lanes<double> lanes = walk::load_lanes<double>(one);
   double t_enter = t0;
-  for (;;) {
-    const int axis = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2)
-                                           : (t_max[1] < t_max[2] ? 1 : 2);
-    const double t_next = t_max[axis];
+  auto emit = [&](size_t, const walk::Lanes<double>& l, double t_next) {
     // t is reported on the clipped segment and never decreases.
     const double t_exit = std::clamp(t_next, t_enter, t1);
-    if (!visit(static_cast<const CellIndex&>(c), idx, t_enter, t_exit)) return;
-    if (t_next == kInf) return;                // every axis reached the end cell
-    if (!end_inside && t_next > t1) return;    // the clipped segment ends in this cell
-    c[axis] += step[axis];
-    if (c[axis] < 0 || c[axis] >= dims[axis]) return;
-    idx += idx_step[axis];
+    const CellIndex cell(static_cast<int>(l.ox), static_cast<int>(l.oy), static_cast<int>(l.oz));
+    if (!visit(cell, l.idx, t_enter, t_exit)) return false;
     t_enter = t_exit;
-    t_max[axis] = (end_inside && c[axis] == last[axis]) ? kInf : t_max[axis] + t_delta[axis];
+    return true;
+  };
+  if (end_inside) {
+    walk::run</*kSteer=*/true, /*kOffsets=*/true>(lanes, -1, kInf, emit);
+  } else {
+    // Past t1 the clipped segment has ended: a crossing beyond it ends the walk.
+    walk::run</*kSteer=*/false, /*kOffsets=*/true>(lanes, -1, std::nextafter(t1, kInf), emit);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "coexplore/map/entropy.h"
+#include "coexplore/map/ray_caster.h"
 
 namespace coexplore {
 namespace {

@@ -7,7 +7,7 @@
 #include "coexplore/map/occupancy_grid.h"
 #include "coexplore/objective/beam.h"
 #include "coexplore/objective/params.h"
-#include "coexplore/objective/rays.h"
+#include "coexplore/objective/ray_pattern.h"
 
 namespace coexplore {
 

@@ -11,7 +11,7 @@
 
 #include "coexplore/map/occupancy_grid.h"
 #include "coexplore/objective/params.h"
-#include "coexplore/objective/rays.h"
+#include "coexplore/objective/ray_pattern.h"
 #include "coexplore/sensor/depth_camera.h"
 
 namespace coexplore {

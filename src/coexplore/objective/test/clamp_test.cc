@@ -8,6 +8,7 @@
 
 #include "coexplore/map/entropy.h"
 #include "coexplore/map/occupancy_model.h"
+#include "coexplore/map/ray_caster.h"
 #include "coexplore/objective/evaluate.h"
 #include "coexplore/objective/objective.h"
 #include "coexplore/sensor/frames.h"

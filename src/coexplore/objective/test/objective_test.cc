@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "coexplore/map/ray_caster.h"
 #include "coexplore/objective/evaluate.h"
 #include "coexplore/objective/objective.h"
 #include "coexplore/base/simd.h"
