@@ -235,34 +235,26 @@ struct Lanes {
   F ox, oy, oz, sx, sy, sz;
 };
 
+// Gathers the three axes of an array field of the walks into x, y, z.
+template <class V, class A>
+[[gnu::always_inline]] inline void gather_axes(const VoxelWalk* const* w, A VoxelWalk::*field, V& x, V& y, V& z) {
+  x = gather<V>(w, [field](const VoxelWalk& s) { return (s.*field)[0]; });
+  y = gather<V>(w, [field](const VoxelWalk& s) { return (s.*field)[1]; });
+  z = gather<V>(w, [field](const VoxelWalk& s) { return (s.*field)[2]; });
+}
+
 /// Gathers walks w[0 .. kWidth<F>) into lanes, each entering its cell at t = 0.
 template <class F>
 [[gnu::always_inline]] inline Lanes<F> load_lanes(const VoxelWalk* const* w) {
-  using M = Mask<F>;
-  auto axis = [w](auto field, int a) {
-    return [field, a](const VoxelWalk& s) { return (s.*field)[a]; };
-  };
   Lanes<F> l;
-  l.tx = gather<F>(w, axis(&VoxelWalk::t, 0));
-  l.ty = gather<F>(w, axis(&VoxelWalk::t, 1));
-  l.tz = gather<F>(w, axis(&VoxelWalk::t, 2));
-  l.dtx = gather<F>(w, axis(&VoxelWalk::dt, 0));
-  l.dty = gather<F>(w, axis(&VoxelWalk::dt, 1));
-  l.dtz = gather<F>(w, axis(&VoxelWalk::dt, 2));
-  l.dix = gather<M>(w, axis(&VoxelWalk::di, 0));
-  l.diy = gather<M>(w, axis(&VoxelWalk::di, 1));
-  l.diz = gather<M>(w, axis(&VoxelWalk::di, 2));
-  l.lx = gather<M>(w, axis(&VoxelWalk::left, 0));
-  l.ly = gather<M>(w, axis(&VoxelWalk::left, 1));
-  l.lz = gather<M>(w, axis(&VoxelWalk::left, 2));
-  l.idx = gather<M>(w, [](const VoxelWalk& s) { return s.idx; });
+  gather_axes(w, &VoxelWalk::t, l.tx, l.ty, l.tz);
+  gather_axes(w, &VoxelWalk::dt, l.dtx, l.dty, l.dtz);
+  gather_axes(w, &VoxelWalk::di, l.dix, l.diy, l.diz);
+  gather_axes(w, &VoxelWalk::left, l.lx, l.ly, l.lz);
+  gather_axes(w, &VoxelWalk::off, l.ox, l.oy, l.oz);
+  gather_axes(w, &VoxelWalk::step, l.sx, l.sy, l.sz);
+  l.idx = gather<Mask<F>>(w, [](const VoxelWalk& s) { return s.idx; });
   l.t_enter = F{};
-  l.ox = gather<F>(w, axis(&VoxelWalk::off, 0));
-  l.oy = gather<F>(w, axis(&VoxelWalk::off, 1));
-  l.oz = gather<F>(w, axis(&VoxelWalk::off, 2));
-  l.sx = gather<F>(w, axis(&VoxelWalk::step, 0));
-  l.sy = gather<F>(w, axis(&VoxelWalk::step, 1));
-  l.sz = gather<F>(w, axis(&VoxelWalk::step, 2));
   return l;
 }
 
