@@ -202,7 +202,7 @@ struct Sse2Lanes {
 };
 #endif
 
-#if defined(__x86_64__) && !defined(__AVX2__)
+#if COEXPLORE_DISPATCH_AVX2
 // VectorLanes compiled for AVX2 and chosen at run time: the same bits as Sse2Lanes.
 [[gnu::target("avx2")]] void band_sums_avx2(const double* p, const double* v, const double* mu, size_t n,
                                             const BandConstants& c, CsqmiSums& sums) {
@@ -214,7 +214,7 @@ struct Sse2Lanes {
 CsqmiSums band_sums(const double* p, const double* v, const double* mu, size_t n, double inv4s2, double cut) {
   const BandConstants c(inv4s2, cut);
   CsqmiSums sums;
-#if defined(__x86_64__) && !defined(__AVX2__)
+#if COEXPLORE_DISPATCH_AVX2
   if (simd::use_avx2()) {
     band_sums_avx2(p, v, mu, n, c, sums);
   } else {
