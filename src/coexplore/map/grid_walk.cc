@@ -23,10 +23,10 @@ template <class F, bool kOffsets>
   });
 }
 
+template <bool kOffsets>
 COEXPLORE_TARGET_AVX2 void run_grid_walks4_avx2(const GridWalk* const (&w)[4], int64_t* idx, double* t,
                                                 double* d2, size_t (&count)[4]) {
-  const simd::i64x4 n = d2 != nullptr ? run_walks<simd::f64x4, true>(w, idx, t, d2, 4)
-                                      : run_walks<simd::f64x4, false>(w, idx, t, d2, 4);
+  const simd::i64x4 n = run_walks<simd::f64x4, kOffsets>(w, idx, t, d2, 4);
   for (int k = 0; k < 4; ++k) count[k] = static_cast<size_t>(n[k]);
 }
 
@@ -47,7 +47,11 @@ size_t run_grid_walk(const GridWalk& w, int64_t* idx, double* t, double* d2, siz
 
 void run_grid_walks4(const GridWalk* const (&w)[4], int64_t* idx, double* t, double* d2, size_t (&count)[4]) {
   if (simd::use_avx2()) {
-    run_grid_walks4_avx2(w, idx, t, d2, count);
+    if (d2 != nullptr) {
+      run_grid_walks4_avx2<true>(w, idx, t, d2, count);
+    } else {
+      run_grid_walks4_avx2<false>(w, idx, t, d2, count);
+    }
     return;
   }
   for (size_t k = 0; k < 4; ++k) count[k] = run_grid_walk(*w[k], idx + k, t + k, d2 ? d2 + k : nullptr, 4);

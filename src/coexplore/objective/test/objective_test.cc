@@ -105,7 +105,7 @@ TEST(CastRay, FastCasterMatchesTheReferenceTraversal) {
 }
 
 TEST(CastRay, PairedCastIsBitForBitTwoSingleCasts) {
-  // cast2 steps two rays on SSE2 lanes until one ends: same cells, same mu bits,
+  // cast2 steps two rays on SSE2 lanes until both end: same cells, same mu bits,
   // whichever ray is longer, for rays ending inside the origin's cell too.
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -142,7 +142,7 @@ TEST(CastRay, PairedCastIsBitForBitTwoSingleCasts) {
 }
 
 TEST(CastRay, FourLaneCastIsBitForBitFourSingleCasts) {
-  // cast4 steps four rays on AVX2 lanes (or runs cast2 twice): same cells and
+  // cast4 steps four rays on AVX2 lanes (or two pairs of lanes): same cells and
   // mu bits as cast() for each, when the four end at different steps and when
   // some end inside the origin's cell; both builds.
   std::mt19937_64 rng(12);
