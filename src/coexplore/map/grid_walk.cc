@@ -23,6 +23,8 @@ template <class F, bool kOffsets>
   });
 }
 
+// One build per offsets setting: the loop without offsets keeps more of its
+// state in registers.
 template <bool kOffsets>
 COEXPLORE_TARGET_AVX2 void run_grid_walks4_avx2(const GridWalk* const (&w)[4], int64_t* idx, double* t,
                                                 double* d2, size_t (&count)[4]) {

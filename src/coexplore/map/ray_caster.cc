@@ -12,16 +12,17 @@ namespace {
 
 // Casts kWidth<F> rays from their walks w: steps out of the origin's cell
 // (not a ray cell, see cast_ray), then calls emit(n, index, mu) for cell n of
-// every lane. Returns each ray's number of cells.
+// every lane, mu the midpoint of the ray's entry into and exit from the cell,
+// the exit capped at max range (METHOD.md §4.1). Returns each ray's number of cells.
 template <class F, class Emit>
 [[gnu::always_inline]] inline walk::Mask<F> cast_lanes(const VoxelWalk* const* w, double max_range, Emit&& emit) {
+  constexpr bool kSteer = false, kOffsets = false;  // bounded by the grid; mu needs no offsets
   walk::Lanes<F> lanes = walk::load_lanes<F>(w);
   const F range = walk::splat<F>(max_range);
-  const walk::Mask<F> inside = ~walk::step</*kSteer=*/false, /*kOffsets=*/false>(lanes, walk::next_crossing(lanes), range);
-  return walk::run</*kSteer=*/false, /*kOffsets=*/false>(
-      lanes, inside, range, [&](size_t n, const walk::Lanes<F>& l, F t_exit) {
-        emit(n, l.idx, 0.5 * (l.t_enter + walk::min_lanes(t_exit, range)));
-      });
+  const walk::Mask<F> inside = ~walk::step<kSteer, kOffsets>(lanes, walk::next_crossing(lanes), range);
+  return walk::run<kSteer, kOffsets>(lanes, inside, range, [&](size_t n, const walk::Lanes<F>& l, F t_exit) {
+    emit(n, l.idx, 0.5 * (l.t_enter + walk::min_lanes(t_exit, range)));
+  });
 }
 
 // Lane k's cells go to out[k] (one or two rays).
