@@ -52,10 +52,16 @@ class ScanIntegrator {
                        std::span<const Eigen::Vector3f> points, const ScanOptions& options);
 
  private:
+  class Pass;  // one integrate() call (scan_integrator.cc)
+  // What pass 1 found at a point: skipped (not finite), a hit, or a ray that only clears.
+  enum class RayEnd : uint8_t { kSkipped, kHit, kClear };
+
+  void check_scan(const OccupancyGrid& grid, const Eigen::Vector3d& origin, const ScanOptions& options) const;
   bool begin_scan();
   std::vector<uint32_t> mark_;  // (scan id << 1) | is_hit for cells touched this scan
   CellIndex dims_;              // the grid shape everything below is sized for
-  std::vector<int64_t> hit_cell_;
+  std::vector<RayEnd> ray_end_;    // per point of the scan
+  std::vector<int64_t> hit_cell_;  // per point: its cell, where ray_end_ is kHit
   std::vector<float> dist_table_;  // res * sqrt(k) for squared integer offsets k
   // Four walks' cells, interleaved (run_grid_walks4): index, entry fraction, squared offset.
   std::vector<int64_t> walk_idx_;
