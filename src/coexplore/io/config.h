@@ -1,6 +1,6 @@
 #pragma once
 // The map settings of a config file: the grid and the human and robot sensors.
-// Defaults follow method.md section 3 and Table I of the paper (simulation).
+// Defaults follow Table I of the paper (simulation) and METHOD.md §1.2 and §10.
 //
 //   grid:   {min: [x, y, z], max: [x, y, z], resolution: 0.3}
 //   robot:                       # every key optional

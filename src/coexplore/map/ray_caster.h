@@ -20,30 +20,14 @@ struct RayCell {
   double mu;
 };
 
-/// Appends to `out` the cells the ray origin + t * dir (|dir| = 1, t in
-/// [0, max_range]) traverses, in order, stopping at the map boundary. The cell
-/// holding the origin is left out: the sensor sits in it, and counting it on
-/// every ray would weigh it once per ray. `origin` must be inside the grid.
-inline void cast_ray(const GridGeometry& g, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
-                     double max_range, std::vector<RayCell>& out) {
-  bool first = true;
-  traverse_segment(g, origin, origin + dir * max_range,
-                   [&](const CellIndex&, int64_t idx, double t_enter, double t_exit) {
-                     if (first) {
-                       first = false;
-                       return true;
-                     }
-                     out.push_back({idx, 0.5 * (t_enter + t_exit) * max_range});
-                     return true;
-                   });
-}
-
-/// The fast path of cast_ray for many rays from one origin: the origin's cell is
-/// located once, and each ray is a bounded voxel walk in metres (voxel_walk.h)
-/// that ends at max range or at the grid boundary. Writes the cells (same order
-/// and mu as cast_ray, up to rounding; a cell the ray only touches at max range
-/// is left out) to `out`, which must hold max_ray_cells(geometry, max_range)
-/// entries, and returns their number.
+/// The cells a viewpoint's rays traverse, for many rays from one origin: the
+/// origin's cell is located once, and each ray is a bounded voxel walk in
+/// metres (voxel_walk.h) that ends at max range or at the grid boundary,
+/// leaving out the origin's cell (the sensor sits in it). Writes the cells (the
+/// order and mu of a clipped traverse_segment with mu at each cell's entry-exit
+/// midpoint, up to rounding; a cell the ray only touches at max range is left
+/// out) to `out`, which must hold max_ray_cells(geometry, max_range) entries,
+/// and returns their number.
 class RayCaster {
  public:
   /// Throws std::invalid_argument unless `origin` lies inside the grid.

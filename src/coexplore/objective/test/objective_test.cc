@@ -7,6 +7,7 @@
 #include <random>
 
 #include "coexplore/map/ray_caster.h"
+#include "coexplore/map/test/ray_reference.h"
 #include "coexplore/objective/evaluate.h"
 #include "coexplore/objective/objective.h"
 #include "coexplore/base/simd.h"
@@ -64,7 +65,7 @@ TEST(CastRay, MidpointDistancesAndOriginCellExcluded) {
   const GridGeometry g = small_geometry();
   const Eigen::Vector3d origin = g.center(CellIndex(2, 5, 5));
   std::vector<RayCell> cells;
-  cast_ray(g, origin, Eigen::Vector3d::UnitX(), 1.0, cells);
+  testing::cast_ray(g, origin, Eigen::Vector3d::UnitX(), 1.0, cells);
   // Cells 3, 4 fully (mu = 0.3, 0.6); cell 5 from 0.75 to max range 1.0 (mu 0.875).
   ASSERT_EQ(cells.size(), 3u);
   const double expected_mu[] = {0.3, 0.6, 0.875};
@@ -74,7 +75,7 @@ TEST(CastRay, MidpointDistancesAndOriginCellExcluded) {
   }
   // Stops at the map boundary.
   cells.clear();
-  cast_ray(g, origin, -Eigen::Vector3d::UnitX(), 5.0, cells);
+  testing::cast_ray(g, origin, -Eigen::Vector3d::UnitX(), 5.0, cells);
   EXPECT_EQ(cells.size(), 2u);
 }
 
@@ -93,7 +94,7 @@ TEST(CastRay, FastCasterMatchesTheReferenceTraversal) {
       d.normalize();
       const double range = 0.05 + 3.5 * u(rng);
       std::vector<RayCell> ref;
-      cast_ray(g, o, d, range, ref);
+      testing::cast_ray(g, o, d, range, ref);
       const size_t n = RayCaster(g, o).cast(d, range, fast.data());
       ASSERT_EQ(n, ref.size()) << k;
       for (size_t i = 0; i < n; ++i) {
