@@ -10,5 +10,6 @@ void register_heatmap_command(CLI::App& app);
 void register_trial_command(CLI::App& app);
 void register_study_command(CLI::App& app);
 void register_world_command(CLI::App& app);
+void register_replay_command(CLI::App& app);
 
 }  // namespace coexplore::cli

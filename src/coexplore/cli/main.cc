@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   coexplore::cli::register_trial_command(app);
   coexplore::cli::register_study_command(app);
   coexplore::cli::register_world_command(app);
+  coexplore::cli::register_replay_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,7 +14,7 @@ namespace coexplore::cli {
 
 void register_trial_command(CLI::App& app) {
   struct Options {
-    std::string env, objective, config, out;
+    std::string env, objective, config, out, record;
     uint64_t seed = 0;
     double duration = 0;
   };
@@ -26,6 +26,7 @@ void register_trial_command(CLI::App& app) {
   sub->add_option("--duration", opt->duration, "Simulated seconds (default: the config's, 600)");
   sub->add_option("--config", opt->config, "Study config YAML (trial, robot, human, objective, planning)");
   sub->add_option("--out", opt->out, "Output folder")->required();
+  sub->add_option("--record", opt->record, "Also record the frames as TUM-layout sequences: DIR/human, DIR/robot");
   sub->callback([opt] {
     check_objective_name(opt->objective);
     StudyConfig cfg = load_study_config_or_default(
@@ -33,7 +34,7 @@ void register_trial_command(CLI::App& app) {
     if (opt->duration != 0) cfg.trial.duration_s = opt->duration;
     const World world = load_world(opt->env);
     spdlog::info("trial: {} / {} / seed {} for {} s", world.name, opt->objective, opt->seed, cfg.trial.duration_s);
-    TrialOutcome o = run_trial(world, opt->objective, opt->seed, cfg.trial);
+    TrialOutcome o = run_trial(world, opt->objective, opt->seed, cfg.trial, opt->record);
     std::filesystem::create_directories(opt->out);
     write_trial_outputs(o, opt->out);
     write_file_atomic(std::filesystem::path(opt->out) / "summary.json", to_json(o.summary).dump(2) + "\n");
@@ -41,6 +42,11 @@ void register_trial_command(CLI::App& app) {
                  "plan {:.2f} ms, wall {:.1f} s; written to {}",
                  o.summary.roi_entropy_initial, o.summary.roi_entropy_final, o.summary.map_entropy_initial,
                  o.summary.map_entropy_final, o.summary.collisions, o.summary.plan_ms_mean, o.summary.wall_s, opt->out);
+    if (!opt->record.empty()) {
+      spdlog::info("trial: recorded to {}/human and {}/robot; replay: coexplore replay --config {}/config.yaml "
+                   "--human {}/human --robot {}/robot --out OUT",
+                   opt->record, opt->record, opt->record, opt->record, opt->record);
+    }
   });
 }
 

@@ -2,12 +2,59 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "coexplore/base/config_file.h"
 #include "coexplore/planning/planning_yaml.h"
 #include "coexplore/sim/world.h"
 
 namespace coexplore {
 namespace {
+
+std::vector<Eigen::Vector2d> parse_waypoints(const ConfigSection& s) {
+  std::vector<Eigen::Vector2d> out;
+  for (const std::vector<double>& w : s.as<std::vector<std::vector<double>>>()) {
+    if (w.size() != 2 || !std::isfinite(w[0]) || !std::isfinite(w[1])) {
+      s.fail("every waypoint must be [x, y], two finite numbers (m)");
+    }
+    out.emplace_back(w[0], w[1]);
+  }
+  return out;
+}
+
+// The human_path section: one walk for every environment (waypoints a list)
+// or one per environment (waypoints a map from environment name to a list).
+std::map<std::string, HumanWalk> parse_human_path_section(const ConfigSection& s,
+                                                          const std::vector<std::string>& environments) {
+  if (!s.present()) return {};
+  s.check_keys({"frame", "waypoints", "speed", "yaw"});
+  HumanWalk walk;
+  walk.relative = s.one_of("frame", "world", {"world", "human"}) == "human";
+  walk.speed = s.positive("speed", walk.speed);
+  walk.yaw = s.choice("yaw", HeadYaw::kFollow, {{"follow", HeadYaw::kFollow}, {"fixed", HeadYaw::kFixed}});
+  const ConfigSection points = s.child("waypoints");
+  points.require_present();
+  std::map<std::string, HumanWalk> walks;
+  if (!points.node().IsMap()) {
+    walk.waypoints = parse_waypoints(points);
+    walks[""] = walk;
+    return walks;
+  }
+  for (const auto& entry : points.node()) {
+    const std::string env = entry.first.as<std::string>();
+    const ConfigSection one = points.child(env);
+    if (std::find(environments.begin(), environments.end(), env) == environments.end()) {
+      one.fail("not an environment of the study");
+    }
+    walk.waypoints = parse_waypoints(one);
+    walks[env] = walk;
+  }
+  for (const std::string& env : environments) {
+    if (!walks.count(env)) points.fail(fmt::format("no walk for environment '{}' (give [] to keep it still)", env));
+  }
+  return walks;
+}
 
 nlohmann::json resolved_json(const StudyConfig& c, const std::string& yaml_text) {
   // The plan, the config document as written (canonical YAML dump) and the
@@ -60,13 +107,19 @@ StudyConfig load_study_config(const std::filesystem::path& path) {
 
   const ConfigSection trial = file.section("trial");
   trial.check_keys({"resolution", "start_clearance", "robot_extra_downsample", "robot_noise_stddev",
-                    "human_noise_stddev", "always_update_distance"});
+                    "human_noise_stddev", "always_update_distance", "human_view_interval_s"});
   c.trial.resolution = trial.get("resolution", c.trial.resolution);
   c.trial.start_clearance = trial.get("start_clearance", c.trial.start_clearance);
   c.trial.always_update_distance = trial.get("always_update_distance", c.trial.always_update_distance);
   c.trial.robot_sim.extra_downsample = trial.get("robot_extra_downsample", c.trial.robot_sim.extra_downsample);
   c.trial.robot_sim.noise_stddev = trial.get("robot_noise_stddev", c.trial.robot_sim.noise_stddev);
   c.trial.human_sim.noise_stddev = trial.get("human_noise_stddev", c.trial.human_sim.noise_stddev);
+  c.trial.human_view_interval_s = trial.get("human_view_interval_s", c.trial.human_view_interval_s);
+  if (!(c.trial.human_view_interval_s >= 0.0 && std::isfinite(c.trial.human_view_interval_s))) {
+    trial.fail("human_view_interval_s", fmt::format("must be >= 0 s (0: the single view), got {}",
+                                                    c.trial.human_view_interval_s));
+  }
+  c.trial.human_walks = parse_human_path_section(file.section("human_path"), c.plan.environments);
 
   c.trial.robot = parse_sensor_section(file.section("robot"), c.trial.robot);
   c.trial.human = parse_human_section(file.section("human"), human_defaults_for(c.trial.robot, c.trial.human));

@@ -16,6 +16,12 @@
 //     always_update_distance: false  # eq. 1 even for objectives that never read it
 //     robot_noise_stddev: 0.0
 //     human_noise_stddev: 0.0
+//     human_view_interval_s: 0  # seconds between the human's views; 0: the single view
+//   human_path:                  # optional: the human walks (sim/human_path.h)
+//     frame: world               # or human: waypoints x forward, y left of the start pose
+//     waypoints: [[x, y], ...]   # or {environment: [[x, y], ...], ...} for each one
+//     speed: 1.0                 # m/s
+//     yaw: follow                # or fixed: the head keeps the start orientation
 //   robot: {...}                 # io/config.h sensor section
 //   human: {...}                 # ... plus fov_fraction
 //   objective: {...}             # objective/params.h

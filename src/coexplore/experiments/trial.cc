@@ -12,7 +12,9 @@
 #include "coexplore/io/map_writers.h"
 #include "coexplore/io/point_cloud.h"
 #include "coexplore/engine/explorer.h"
+#include "coexplore/experiments/human_views.h"
 #include "coexplore/experiments/trial_metrics.h"
+#include "coexplore/experiments/trial_recording.h"
 #include "coexplore/sensor/frames.h"
 #include "coexplore/sim/ray_scene.h"
 
@@ -49,6 +51,10 @@ void TrialConfig::validate() const {
   if (!(start_clearance >= 0.0)) {
     throw std::invalid_argument(fmt::format("start_clearance must be >= 0, got {}", start_clearance));
   }
+  if (!(human_view_interval_s >= 0.0 && std::isfinite(human_view_interval_s))) {
+    throw std::invalid_argument(fmt::format("human_view_interval_s must be >= 0, got {}", human_view_interval_s));
+  }
+  for (const auto& [env, walk] : human_walks) walk.validate();
   robot.model.validate();
   human.model.validate();
   robot_sim.validate();
@@ -61,6 +67,13 @@ void TrialConfig::validate() const {
         "mapping rate ({} Hz) must be a whole number of Hz and a multiple of the planning rate ({} Hz)",
         planner.mapping_rate_hz, planner.planning_rate_hz));
   }
+}
+
+const HumanWalk& TrialConfig::walk_for(const std::string& env) const {
+  static const HumanWalk kStill;
+  auto it = human_walks.find(env);
+  if (it == human_walks.end()) it = human_walks.find("");
+  return it == human_walks.end() ? kStill : it->second;
 }
 
 namespace {
@@ -91,11 +104,15 @@ ExplorerConfig TrialConfig::explorer_config(const World& world) const {
 
 namespace {
 
+// How far (m) the human's walk must keep its head from the world's geometry.
+constexpr double kHumanClearance = 0.3;
+
 // One trial in simulated time: the simulator renders the frames, the engine
 // maps and plans, the trial flies the committed motion and keeps the metrics.
 class TrialRun {
  public:
-  TrialRun(const World& world, const std::string& objective, uint64_t seed, const TrialConfig& config)
+  TrialRun(const World& world, const std::string& objective, uint64_t seed, const TrialConfig& config,
+           const std::filesystem::path& record_dir)
       : world_(world),
         objective_(objective),
         seed_(seed),
@@ -105,12 +122,22 @@ class TrialRun {
         human_cam_(config.human.camera, config.human_sim),
         robot_cam_(config.robot.camera, config.robot_sim),
         rate_(static_cast<int>(std::lround(config.planner.mapping_rate_hz))),
-        plan_every_(static_cast<int>(std::lround(config.planner.mapping_rate_hz / config.planner.planning_rate_hz))) {}
+        plan_every_(static_cast<int>(std::lround(config.planner.mapping_rate_hz / config.planner.planning_rate_hz))) {
+    if (!record_dir.empty()) {
+      if (config.robot_sim.extra_downsample != 1) {
+        throw std::invalid_argument(fmt::format("trial.robot_extra_downsample is {}: a recording holds whole camera "
+                                                "images, so recording needs 1",
+                                                config.robot_sim.extra_downsample));
+      }
+      recorder_ = std::make_unique<TrialRecorder>(record_dir, explorer_.config(), objective);
+    }
+  }
 
   TrialOutcome run();
 
  private:
-  void human_view();
+  void schedule_views();
+  void human_view(size_t j, double t);
   void place_robot();
   void replan(double t);
   void record_second(int64_t k, double t);
@@ -135,13 +162,48 @@ class TrialRun {
   std::vector<double> plan_ms_;
   std::map<std::string, int64_t> outcomes_, blocked_;  // diagnostics: plan outcomes, forward feasibility
   std::vector<Eigen::Vector3f> frame_;
+  std::unique_ptr<TrialRecorder> recorder_;
+  std::optional<HumanPath> walk_;
+  std::vector<int64_t> view_steps_;  // the mapping steps of the human's views, 0 first
+  size_t next_view_ = 1;
+  std::optional<HumanViewTracker> views_;  // only with more than the single view
 };
 
-// t = 0: the human's one view marks the ROI and is fused.
-void TrialRun::human_view() {
-  const auto points = human_cam_.capture(scene_, world_.human_pose, mix(seed_, 2));
-  explorer_.add_human_view(0.0, world_.human_pose, points, PointFrame::kWorld);
-  early_.emplace(explorer_.map(), world_.human_position());
+// The views' mapping steps: t = 0, then every human_view_interval_s seconds
+// while the trial runs. A walk must stay clear of the world.
+void TrialRun::schedule_views() {
+  const HumanWalk& walk = config_.walk_for(world_.name);
+  if (!walk.empty()) {
+    walk_.emplace(walk, world_.human_pose);
+    walk_->check_clear(scene_, kHumanClearance);
+  }
+  view_steps_ = {0};
+  const double every = config_.human_view_interval_s;
+  const int64_t steps = std::llround(config_.duration_s * rate_);
+  for (int64_t j = 1; every > 0; ++j) {
+    const int64_t k = std::llround(static_cast<double>(j) * every * rate_);
+    if (k >= steps) break;
+    if (k > view_steps_.back()) view_steps_.push_back(k);
+  }
+  if (view_steps_.size() > 1 || walk_) views_.emplace();
+}
+
+// View j at t marks its frustum as ROI and is fused. View 0 at t = 0 is the
+// paper's single view (its seed stream unchanged); later ones draw their own.
+void TrialRun::human_view(size_t j, double t) {
+  const Eigen::Isometry3d pose = walk_ ? walk_->pose_at(t) : world_.human_pose;
+  const uint64_t seed = j == 0 ? mix(seed_, 2) : mix(mix(seed_, 3), j);
+  if (views_) views_->before_view(explorer_.map());
+  FrameReport r;
+  if (recorder_) {
+    const RecordedFrame f = recorder_->human_view(t, pose, human_cam_.render_depth(scene_, pose, seed));
+    r = explorer_.add_human_view(t, f.pose, f.depth, *f.camera);
+  } else {
+    const auto points = human_cam_.capture(scene_, pose, seed);
+    r = explorer_.add_human_view(t, pose, points, PointFrame::kWorld);
+  }
+  if (views_) views_->after_view(explorer_.map(), t, pose, explorer_.roi_views().back(), r.roi_marked);
+  if (j == 0) early_.emplace(explorer_.map(), world_.human_position());
 }
 
 // A seeded start in the 4 x 4 m box, clear of the true geometry and seen by
@@ -158,6 +220,8 @@ void TrialRun::place_robot() {
 
 void TrialRun::replan(double t) {
   const Plan plan = explorer_.plan(t, state_);
+  out_.plans.push_back({t, state_.position.x(), state_.position.y(), state_.position.z(), state_.yaw,
+                        plan.library_index, to_string(plan.outcome()), plan.score(), plan.planning_ms()});
   this_plan_ms_ = plan.planning_ms();
   plan_ms_.push_back(plan.planning_ms());
   if (plan.outcome() != PlanOutcome::kBest) ++out_.summary.fallbacks;
@@ -171,6 +235,7 @@ void TrialRun::record_second(int64_t k, double t) {
   out_.series.push_back({t, map.roi_entropy_bits(), map.map_entropy_bits(), state_.position.x(), state_.position.y(),
                          state_.position.z(), state_.yaw, this_plan_ms_});
   dwell_.add_second(explorer_.roi_contains(state_.position), k == 0);
+  if (views_) views_->add_second(map, t, state_.position);
   half_time_->add_second(t, map.roi_entropy_bits());
   early_->add_second(map);
 }
@@ -178,7 +243,13 @@ void TrialRun::record_second(int64_t k, double t) {
 // The robot's frame taken at t.
 void TrialRun::robot_frame(int64_t k, double t) {
   const Eigen::Isometry3d pose = camera_pose_from_yaw(state_.position, state_.yaw);
-  robot_cam_.capture(scene_, pose, mix(seed_, 1000 + static_cast<uint64_t>(k)), frame_);
+  const uint64_t seed = mix(seed_, 1000 + static_cast<uint64_t>(k));
+  if (recorder_) {
+    const RecordedFrame f = recorder_->robot_frame(robot_cam_.render_depth(scene_, pose, seed));
+    explorer_.add_robot_frame(t, f.pose, f.depth, *f.camera);
+    return;
+  }
+  robot_cam_.capture(scene_, pose, seed, frame_);
   explorer_.add_robot_frame(t, pose, frame_, PointFrame::kWorld);
 }
 
@@ -198,7 +269,8 @@ void TrialRun::fly(double t) {
 
 TrialOutcome TrialRun::run() {
   const auto wall_start = std::chrono::steady_clock::now();
-  human_view();
+  schedule_views();
+  human_view(0, 0.0);
   place_robot();
   TrialSummary& s = out_.summary;
   s.env = world_.name;
@@ -212,6 +284,8 @@ TrialOutcome TrialRun::run() {
   for (int64_t k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) / rate_;
     this_plan_ms_ = 0;
+    if (recorder_) recorder_->robot_state(t, state_);
+    if (next_view_ < view_steps_.size() && view_steps_[next_view_] == k) human_view(next_view_++, t);
     if (k % plan_every_ == 0 && k < steps) replan(t);
     if (k % rate_ == 0) record_second(k, t);
     out_.trajectory.push_back(state_.position.cast<float>());
@@ -222,6 +296,7 @@ TrialOutcome TrialRun::run() {
   summarise();
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   out_.map = std::make_unique<OccupancyGrid>(explorer_.map());
+  if (recorder_) recorder_->finish();
   return std::move(out_);
 }
 
@@ -244,14 +319,17 @@ void TrialRun::summarise() {
   s.extra["resolution"] = geom.resolution();
   s.extra["plan_outcomes"] = outcomes_;
   s.extra["forward_primitive_checks"] = blocked_;
-  // For the top-down figure: the human's FoV polygon and the occupied columns
-  // at the end (unique xy of occupied cells between 0.5 m and 3 m up).
-  const RoiFrustum& roi = explorer_.roi_views().front();
-  nlohmann::json fov = nlohmann::json::array();
-  for (int i : {0, 1, 2, 0}) fov.push_back({roi.vertices()[i].x(), roi.vertices()[i].y()});
-  fov[1] = {0.5 * (roi.vertices()[1].x() + roi.vertices()[4].x()), 0.5 * (roi.vertices()[1].y() + roi.vertices()[4].y())};
-  fov[2] = {0.5 * (roi.vertices()[2].x() + roi.vertices()[3].x()), 0.5 * (roi.vertices()[2].y() + roi.vertices()[3].y())};
-  s.extra["human_fov_xy"] = fov;
+  // For the top-down figure: the human's FoV polygon (and with a moving human
+  // the path and every view) and the occupied columns at the end (unique xy
+  // of occupied cells between 0.5 m and 3 m up).
+  s.extra["human_fov_xy"] = roi_footprint_xy(explorer_.roi_views().front());
+  if (views_) {
+    for (const auto& [key, value] : views_->to_json().items()) s.extra[key] = value;
+    nlohmann::json path = nlohmann::json::array();
+    for (const Eigen::Vector3d& p : walk_ ? walk_->points() : std::vector<Eigen::Vector3d>{world_.human_position()})
+      path.push_back({p.x(), p.y()});
+    s.extra["human_path_xy"] = path;
+  }
   std::vector<char> column(static_cast<size_t>(geom.dims().x()) * geom.dims().y(), 0);
   nlohmann::json occ = nlohmann::json::array();
   for (int64_t i = 0; i < map.num_cells(); ++i) {
@@ -269,10 +347,10 @@ void TrialRun::summarise() {
 }  // namespace
 
 TrialOutcome run_trial(const World& world, const std::string& objective_name, uint64_t seed,
-                       const TrialConfig& config) {
+                       const TrialConfig& config, const std::filesystem::path& record_dir) {
   config.validate();
   world.validate();
-  return TrialRun(world, objective_name, seed, config).run();
+  return TrialRun(world, objective_name, seed, config, record_dir).run();
 }
 
 void write_trial_outputs(const TrialOutcome& outcome, const std::filesystem::path& dir) {
@@ -282,6 +360,7 @@ void write_trial_outputs(const TrialOutcome& outcome, const std::filesystem::pat
     if (map.state(i) == CellState::kOccupied) occupied.push_back(map.geometry().center(i).cast<float>());
   AtomicFileSet files;
   files.stage(dir / "timeseries.csv", [&](std::ostream& o) { o << timeseries_csv(outcome.series); });
+  files.stage(dir / "plans.csv", [&](std::ostream& o) { o << plans_csv(outcome.plans); });
   files.stage(dir / "map.bt", [&](std::ostream& o) { write_octomap_bt(o, map); });
   files.stage(dir / "map.ply", [&](std::ostream& o) { write_ply(o, occupied, PlyFormat::kBinaryLittleEndian); });
   files.stage(dir / "trajectory.ply",

@@ -4,12 +4,14 @@
 // rate, and flies the engine's plans, in simulated time, for the duration.
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "coexplore/engine/explorer_config.h"
 #include "coexplore/io/config.h"
 #include "coexplore/objective/params.h"
 #include "coexplore/planning/planner.h"
+#include "coexplore/sim/human_path.h"
 #include "coexplore/sim/simulated_camera.h"
 #include "coexplore/sim/world.h"
 #include "coexplore/experiments/trial_record.h"
@@ -35,8 +37,16 @@ struct TrialConfig {
   /// (CSQMI, ROI-CSQMI). Off by default: skipping it changes no score, no
   /// motion and no output but the timings.
   bool always_update_distance = false;
+  /// The human's walk by environment name; "" applies to every environment
+  /// without its own. None: the human stands at the world's pose.
+  std::map<std::string, HumanWalk> human_walks;
+  /// Seconds between the human's views; 0: the paper's single view at t = 0.
+  /// Each view marks its frustum as ROI too (the ROI is their union).
+  double human_view_interval_s = 0.0;
 
   TrialConfig();
+  /// The walk of the human in environment `env` (empty when none).
+  const HumanWalk& walk_for(const std::string& env) const;
   /// Table I hardware settings (arena): 0.2 m cells, robot 2 m, human 6 m at
   /// 30%, 15 primitives at 0.40 m/s, 120 s.
   static TrialConfig PaperHw();
@@ -51,17 +61,21 @@ struct TrialConfig {
 struct TrialOutcome {
   TrialSummary summary;
   std::vector<TimeSeriesRow> series;
+  std::vector<PlanRow> plans;
   std::vector<Eigen::Vector3f> trajectory;  ///< robot positions at every mapping step
   std::unique_ptr<OccupancyGrid> map;       ///< the final map
 };
 
 /// Runs one trial. Deterministic for a given (world, objective, seed, config):
-/// the robot's start and any sensor noise derive from `seed` only.
+/// the robot's start and any sensor noise derive from `seed` only. With a
+/// `record_dir`, the trial's frames are recorded there (trial_recording.h;
+/// it needs robot_sim.extra_downsample 1) and the trial fuses the recorded
+/// images.
 TrialOutcome run_trial(const World& world, const std::string& objective, uint64_t seed,
-                       const TrialConfig& config);
+                       const TrialConfig& config, const std::filesystem::path& record_dir = {});
 
-/// Writes dir/timeseries.csv, map.bt, map.ply (occupied cell centres) and
-/// trajectory.ply, each atomically. summary.json is left to the caller (it
+/// Writes dir/timeseries.csv, plans.csv, map.bt, map.ply (occupied cell
+/// centres) and trajectory.ply, each atomically. summary.json is left to the caller (it
 /// marks the trial finished).
 void write_trial_outputs(const TrialOutcome& outcome, const std::filesystem::path& dir);
 

@@ -19,6 +19,22 @@ struct TimeSeriesRow {
   double plan_ms = 0;  ///< planning time of the decision made at t (0 when none)
 };
 
+/// One row of plans.csv: one planning step.
+struct PlanRow {
+  double t = 0;
+  double x = 0, y = 0, z = 0, yaw = 0;  ///< the state planned from
+  int chosen = -1;                      ///< the primitive's index in the library; -1: a fallback or no plan
+  std::string outcome;                  ///< PlanOutcome's name, or why no plan was made
+  double score = 0;                     ///< the chosen primitive's score (NaN when not scored)
+  double plan_ms = 0;
+};
+
+/// The CSV header of plans.csv (trials and replays).
+inline constexpr const char* kPlansHeader = "t,x,y,z,yaw,chosen,outcome,score,plan_ms";
+/// plans.csv's text: stamps and the state at full precision, so that two
+/// runs can be compared plan by plan.
+std::string plans_csv(const std::vector<PlanRow>& rows);
+
 /// summary.json of one trial. Fields a study aggregates; `extra` keeps any
 /// further keys so that reading and writing round-trips.
 struct TrialSummary {

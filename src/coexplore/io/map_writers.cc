@@ -127,7 +127,8 @@ void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
   write_file_atomic(path, [&](std::ostream& out) { write_json(out, j); });
 }
 
-void write_map_outputs(const OccupancyGrid& grid, const nlohmann::json& stats, const std::filesystem::path& out_dir) {
+void stage_map_outputs(AtomicFileSet& files, const OccupancyGrid& grid, const nlohmann::json& stats,
+                       const std::filesystem::path& out_dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
@@ -135,10 +136,14 @@ void write_map_outputs(const OccupancyGrid& grid, const nlohmann::json& stats, c
   }
   fs::create_directories(out_dir, ec);
   if (ec) throw std::runtime_error(fmt::format("cannot create {}: {}", out_dir.string(), ec.message()));
-  AtomicFileSet files;
   files.stage(out_dir / "map.bt", [&](std::ostream& out) { write_octomap_bt(out, grid); });
   files.stage(out_dir / "cells.ply", [&](std::ostream& out) { write_cells_ply(out, grid, PlyFormat::kBinaryLittleEndian); });
   files.stage(out_dir / "stats.json", [&](std::ostream& out) { write_json(out, stats); });
+}
+
+void write_map_outputs(const OccupancyGrid& grid, const nlohmann::json& stats, const std::filesystem::path& out_dir) {
+  AtomicFileSet files;
+  stage_map_outputs(files, grid, stats, out_dir);
   files.commit();
 }
 

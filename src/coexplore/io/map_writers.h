@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <octomap/OcTree.h>
 
+#include "coexplore/base/atomic_file.h"
 #include "coexplore/io/point_cloud.h"
 #include "coexplore/map/occupancy_grid.h"
 #include "coexplore/map/scan_integrator.h"
@@ -51,5 +52,9 @@ void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 /// out_dir if needed; all three are staged as temporaries and renamed only
 /// when all succeeded. Throws std::runtime_error naming the path otherwise.
 void write_map_outputs(const OccupancyGrid& grid, const nlohmann::json& stats, const std::filesystem::path& out_dir);
+/// The same three files staged in `files` (out_dir created), for a caller
+/// whose other outputs must appear together with them; files.commit() renames.
+void stage_map_outputs(AtomicFileSet& files, const OccupancyGrid& grid, const nlohmann::json& stats,
+                       const std::filesystem::path& out_dir);
 
 }  // namespace coexplore

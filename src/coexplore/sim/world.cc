@@ -24,8 +24,7 @@ std::string fmt_vec(const Eigen::Vector3d& v) { return fmt::format("({:g}, {:g},
 }  // namespace
 
 double World::human_yaw() const {
-  const Eigen::Vector3d axis = human_pose.linear().col(2);  // optical axis
-  return std::atan2(axis.y(), axis.x());
+  return camera_yaw(human_pose);
 }
 
 void World::validate() const {
