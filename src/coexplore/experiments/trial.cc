@@ -193,7 +193,7 @@ void TrialRun::schedule_views() {
 void TrialRun::human_view(size_t j, double t) {
   const Eigen::Isometry3d pose = walk_ ? walk_->pose_at(t) : world_.human_pose;
   const uint64_t seed = j == 0 ? mix(seed_, 2) : mix(mix(seed_, 3), j);
-  if (views_) views_->before_view(explorer_.map());
+  if (views_) views_->before_view(explorer_.map(), t);
   FrameReport r;
   if (recorder_) {
     const RecordedFrame f = recorder_->human_view(t, pose, human_cam_.render_depth(scene_, pose, seed));
@@ -324,7 +324,8 @@ void TrialRun::summarise() {
   // of occupied cells between 0.5 m and 3 m up).
   s.extra["human_fov_xy"] = roi_footprint_xy(explorer_.roi_views().front());
   if (views_) {
-    for (const auto& [key, value] : views_->to_json().items()) s.extra[key] = value;
+    const nlohmann::json views = views_->to_json();
+    for (const auto& [key, value] : views.items()) s.extra[key] = value;
     nlohmann::json path = nlohmann::json::array();
     for (const Eigen::Vector3d& p : walk_ ? walk_->points() : std::vector<Eigen::Vector3d>{world_.human_position()})
       path.push_back({p.x(), p.y()});
