@@ -7,7 +7,7 @@ preset: paper_sim
 study:
   environments: [single_wall, two_walls, multiple_obstacles, cave]
   objectives: [csqmi, roi_csqmi, oavi]
-  seeds: 4
+  seeds: 5
   first_seed: 0
   duration_s: 600
 trial:

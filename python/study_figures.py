@@ -4,7 +4,8 @@
   fig_entropy_<env>.png  ROI and map entropy against time, mean and one-std band
                          per objective (the paper's figure 5)
   fig_trajectories.png   top-down trajectories of one seed per environment at
-                         several times, with the human's FoV (figure 7)
+                         several times, with the human's FoV (figure 7); a
+                         moving human's walk and view points too
   fig_planning_time.png  planning time per objective (Table II)
   fig_hardware_overlay.png, hardware_comparison.md
                          for a study with the arena: the paper's hardware runs
@@ -70,6 +71,30 @@ def read_series(path):
         return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
+def draw_human_walk(ax, summary):
+    """A moving human: the walk, each view's position (numbered) and the FoV
+    of every view that added ROI."""
+    path = summary.get("human_path_xy")
+    views = summary.get("human_views") or []
+    if not path or len(views) < 2:
+        return
+    ax.plot([p[0] for p in path], [p[1] for p in path], "-", color="tab:blue", lw=1.2, alpha=0.8)
+    for k, v in enumerate(views):
+        if k > 0 and v["roi_marked"] > 0:
+            fov = v["fov_xy"]
+            ax.plot([p[0] for p in fov], [p[1] for p in fov], ":", color="tab:blue", lw=0.6, alpha=0.6)
+    # One marker per distinct position (a standing human sends the same view again).
+    seen = []
+    for v in views:
+        xy = (round(v["x"], 2), round(v["y"], 2))
+        if xy in seen:
+            continue
+        seen.append(xy)
+        ax.plot(v["x"], v["y"], "s", color="tab:blue", ms=3)
+        ax.annotate(f"{int(v['t'])}", (v["x"], v["y"]), fontsize=5, color="tab:blue",
+                    xytext=(2, -6), textcoords="offset points")
+
+
 def trajectory_figure(study, curves):
     envs = []
     for e, _ in curves:
@@ -100,6 +125,7 @@ def trajectory_figure(study, curves):
                 xs = [p[0] for p in fov] + [fov[0][0]]
                 ys = [p[1] for p in fov] + [fov[0][1]]
                 ax.plot(xs, ys, "--", color="0.5", lw=1)
+            draw_human_walk(ax, summary)
             obstacles = summary.get("occupied_xy")
             if obstacles:
                 ax.scatter([p[0] for p in obstacles], [p[1] for p in obstacles], s=1, color="k", marker="s")
@@ -117,7 +143,8 @@ def trajectory_figure(study, curves):
             ax.set_aspect("equal")
             ax.set_title(f"{env} / {LABELS.get(obj, obj)} / {seeds[0]}", fontsize=8)
             ax.tick_params(labelsize=6)
-    fig.suptitle("Top-down trajectories (colour: time; dashed: the human's FoV; black: occupied cells at the end)")
+    fig.suptitle("Top-down trajectories (colour: time; dashed: the human's FoV; black: occupied cells at the end;"
+                 " blue: a moving human's walk, views (s) and their FoVs)")
     save(fig, os.path.join(study, "fig_trajectories.png"))
 
 

@@ -68,5 +68,54 @@ TEST(StudyConfigTest, TheFilesPresetIsThePlanningBase) {
   EXPECT_EQ(hw.trial.planner.primitives.num_forward(), 15u);
 }
 
+TEST(StudyConfigTest, AMovingHumanWalksAndSendsViews) {
+  const fs::path root = COEXPLORE_SOURCE_DIR;
+  const StudyConfig moving = load_study_config(root / "configs/moving_human.yaml");
+  EXPECT_EQ(moving.trial.human_view_interval_s, 30.0);
+  EXPECT_EQ(moving.trial.human_walks.size(), 4u);
+  const HumanWalk& cave = moving.trial.walk_for("cave");
+  ASSERT_EQ(cave.waypoints.size(), 2u);
+  EXPECT_EQ(cave.waypoints[1], Eigen::Vector2d(-1.5, -3));
+  EXPECT_EQ(cave.speed, 0.05);
+  EXPECT_FALSE(cave.relative);
+  EXPECT_TRUE(moving.trial.walk_for("arena").empty());
+  // The human's path is part of what a study folder's fingerprint covers.
+  EXPECT_NE(moving.resolved, load_study_config(root / "configs/paper_sim.yaml").resolved);
+  // One walk for every environment, relative to the human, head fixed.
+  const StudyConfig one = load_study_config(write_config(
+      "walk", "human_path: {frame: human, waypoints: [[1, 2], [3, 4]], speed: 0.5, yaw: fixed}\n"));
+  EXPECT_EQ(one.trial.walk_for("two_walls").waypoints.size(), 2u);
+  EXPECT_TRUE(one.trial.walk_for("anything").relative);
+  EXPECT_EQ(one.trial.walk_for("cave").yaw, HeadYaw::kFixed);
+  EXPECT_EQ(one.trial.human_view_interval_s, 0.0);  // the paper's single view
+}
+
+TEST(StudyConfigTest, HumanPathMistakesAreNamed) {
+  auto message = [](const std::string& text) {
+    try {
+      load_study_config(write_config("badwalk", text));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string envs = "study: {environments: [single_wall, cave]}\n";
+  EXPECT_NE(message(envs + "human_path: {waypoints: {single_wall: [[1, 2]]}}\n")
+                .find("human_path.waypoints: no walk for environment 'cave'"),
+            std::string::npos);
+  EXPECT_NE(message(envs + "human_path: {waypoints: {single_wall: [], cave: [], arena: []}}\n")
+                .find("human_path.waypoints.arena: not an environment of the study"),
+            std::string::npos);
+  EXPECT_NE(message("human_path: {waypoints: [[1, 2, 3]]}\n").find("every waypoint must be [x, y]"),
+            std::string::npos);
+  EXPECT_NE(message("human_path: {waypoints: [[1, 2]], speed: 0}\n").find("human_path.speed"), std::string::npos);
+  EXPECT_NE(message("human_path: {waypoints: [[1, 2]], yaw: sideways}\n").find("human_path.yaw"),
+            std::string::npos);
+  EXPECT_NE(message("human_path: {speed: 1}\n").find("human_path.waypoints: missing"), std::string::npos);
+  EXPECT_NE(message("human_path: {waypoints: [[1, 2]], pace: 1}\n").find("pace: unknown key"), std::string::npos);
+  EXPECT_NE(message("trial: {human_view_interval_s: -5}\n").find("trial.human_view_interval_s"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace coexplore

@@ -208,6 +208,36 @@ TEST(TrialTest, SubsampledRobotCameraBuildsTheSameMap) {
   }
 }
 
+// A walking human sending a view every 4 s: the views come at their times
+// from the path, each adds ROI, and the metrics are written; without the
+// options the summary holds none of it (the single view).
+TEST(TrialTest, AMovingHumanSendsViewsAlongTheWalk) {
+  const World world = load_world("single_wall");
+  TrialConfig c = short_config(10);
+  HumanWalk walk;
+  walk.waypoints = {{-4, -6.5}};
+  walk.speed = 0.5;
+  c.human_walks["single_wall"] = walk;
+  c.human_view_interval_s = 4;
+  const TrialOutcome o = run_trial(world, "roi_csqmi", 1, c);
+  const nlohmann::json& views = o.summary.extra.at("human_views");
+  ASSERT_EQ(views.size(), 3u);  // t = 0, 4, 8
+  EXPECT_EQ(views[1]["t"], 4.0);
+  // 2 m along the walk from (0, -9) towards (-4, -6.5).
+  const Eigen::Vector2d dir = Eigen::Vector2d(-4, 2.5).normalized();
+  EXPECT_NEAR(views[1]["x"].get<double>(), 2.0 * dir.x(), 1e-9);
+  EXPECT_NEAR(views[1]["y"].get<double>(), -9.0 + 2.0 * dir.y(), 1e-9);
+  EXPECT_NEAR(views[2]["yaw"].get<double>(), std::atan2(dir.y(), dir.x()), 1e-9);
+  for (const auto& v : views) EXPECT_GT(v["roi_marked"].get<int64_t>(), 0);
+  EXPECT_EQ(o.summary.extra.at("human_path_xy").size(), 2u);
+  EXPECT_TRUE(o.summary.extra.contains("new_roi_half_time_s_mean"));
+  EXPECT_GT(o.summary.roi_entropy_final, o.summary.roi_entropy_initial);  // the ROI grew
+  const TrialOutcome still = run_trial(world, "roi_csqmi", 1, short_config(3));
+  EXPECT_FALSE(still.summary.extra.contains("human_views"));
+  EXPECT_EQ(still.plans.size(), 3u);
+  EXPECT_EQ(still.plans[1].t, 1.0);
+}
+
 }  // namespace
 }  // namespace coexplore
 
