@@ -1,6 +1,7 @@
 #include "coexplore/engine/config_yaml.h"
 
 #include <cmath>
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include "coexplore/planning/planning_yaml.h"
@@ -8,17 +9,17 @@
 namespace coexplore {
 namespace {
 
-void emit_number(YAML::Emitter& e, const char* key, double v) {
-  e << YAML::Key << key << YAML::Value;
-  if (std::isinf(v)) {
-    e << (v > 0 ? ".inf" : "-.inf");
-  } else {
-    e << v;
-  }
+// The shortest text that reads back as exactly v (0.3, not 0.29999999999999999).
+std::string number(double v) {
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  return fmt::format("{}", v);
 }
 
+void emit_number(YAML::Emitter& e, const char* key, double v) { e << YAML::Key << key << YAML::Value << number(v); }
+
 void emit_vector(YAML::Emitter& e, const char* key, const Eigen::Vector3d& v) {
-  e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
+  e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << number(v.x()) << number(v.y())
+    << number(v.z()) << YAML::EndSeq;
 }
 
 void emit_sensor(YAML::Emitter& e, const SensorConfig& s, const HumanSensorConfig* human) {
@@ -50,7 +51,6 @@ void emit_sensor(YAML::Emitter& e, const SensorConfig& s, const HumanSensorConfi
 
 std::string explorer_config_yaml(const ExplorerConfig& c) {
   YAML::Emitter e;
-  e.SetDoublePrecision(17);
   e << YAML::BeginMap;
   e << YAML::Key << "grid" << YAML::Value << YAML::BeginMap;
   emit_vector(e, "min", c.map.grid.min);

@@ -81,7 +81,7 @@ std::string timeseries_csv(const std::vector<TimeSeriesRow>& rows) {
 std::string plans_csv(const std::vector<PlanRow>& rows) {
   std::string out = std::string(kPlansHeader) + "\n";
   for (const auto& r : rows) {
-    out += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.9g},{:.4f}\n", r.t, r.x, r.y, r.z, r.yaw,
+    out += fmt::format("{},{},{},{},{},{},{},{:.9g},{:.4f}\n", r.t, r.x, r.y, r.z, r.yaw,
                        r.chosen, r.outcome, r.score, r.plan_ms);
   }
   return out;

@@ -84,7 +84,7 @@ TrialRecorder::TrialRecorder(const fs::path& dir, const ExplorerConfig& engine, 
   fs::create_directory(staging_);
   human_ = std::make_unique<SequenceWriter>(staging_ / "human", sequence_camera(human_cam_));
   robot_ = std::make_unique<SequenceWriter>(staging_ / "robot", sequence_camera(robot_cam_));
-  states_ = "# t x y z yaw v_x v_z yaw_rate a_x a_z yaw_accel (the robot state each plan started from)\n";
+  states_ = "# t x y z yaw v_x v_z yaw_rate a_x a_z yaw_accel (the robot's state at each mapping step: replay plans from it)\n";
 }
 
 TrialRecorder::~TrialRecorder() {
@@ -112,7 +112,7 @@ RecordedFrame TrialRecorder::human_view(double t, const Eigen::Isometry3d& pose,
 void TrialRecorder::robot_state(double t, const RobotState& s) {
   robot_pose_ = robot_->add_pose(t, camera_pose_from_yaw(s.position, s.yaw));
   robot_t_ = t;
-  states_ += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", t,
+  states_ += fmt::format("{} {} {} {} {} {} {} {} {} {} {}\n", t,
                          s.position.x(), s.position.y(), s.position.z(), s.yaw, s.v_x, s.v_z, s.yaw_rate, s.a_x, s.a_z,
                          s.yaw_accel);
 }

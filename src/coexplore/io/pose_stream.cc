@@ -33,7 +33,7 @@ PoseStream::PoseStream(std::vector<StampedPose> samples) : samples_(std::move(sa
     const double t = samples_[i].t;
     if (!std::isfinite(t)) throw std::invalid_argument(fmt::format("pose {}: time stamp is not finite", i));
     if (i > 0 && !(t > samples_[i - 1].t)) {
-      throw std::invalid_argument(fmt::format("pose {}: time stamp {:.17g} is not later than the one before ({:.17g})",
+      throw std::invalid_argument(fmt::format("pose {}: time stamp {} is not later than the one before ({})",
                                               i, t, samples_[i - 1].t));
     }
   }
@@ -66,7 +66,7 @@ std::optional<StampedPose> PoseStream::at(double t, double max_gap) const {
 
 std::pair<size_t, size_t> PoseStream::neighbours(double t) const {
   if (samples_.empty() || !(t >= samples_.front().t && t <= samples_.back().t)) {
-    throw std::invalid_argument(fmt::format("neighbours: time {:.17g} lies outside the pose stream", t));
+    throw std::invalid_argument(fmt::format("neighbours: time {} lies outside the pose stream", t));
   }
   const size_t i = floor_index(t);
   const size_t before = samples_[i].t < t ? i : (i > 0 ? i - 1 : i);

@@ -49,7 +49,7 @@ std::string sequence_camera_yaml(const SequenceCamera& c) {
   const Intrinsics& k = c.intrinsics;
   return fmt::format(
       "# Intrinsics (pixels) of the depth images; depth_scale in metres per unit.\n"
-      "width: {}\nheight: {}\nfx: {:.17g}\nfy: {:.17g}\ncx: {:.17g}\ncy: {:.17g}\ndepth_scale: {:.17g}\n",
+      "width: {}\nheight: {}\nfx: {}\nfy: {}\ncx: {}\ncy: {}\ndepth_scale: {}\n",
       k.width, k.height, k.fx, k.fy, k.cx, k.cy, c.depth_scale);
 }
 
@@ -92,7 +92,7 @@ double parse_number(std::string_view token, const char* what) {
 void check_later(const fs::path& file, int line, double t, double before) {
   if (!(t > before)) {
     fail_at(file, line,
-            fmt::format("time stamp {:.17g} is not later than the one before ({:.17g}): stamps must increase", t, before));
+            fmt::format("time stamp {} is not later than the one before ({}): stamps must increase", t, before));
   }
 }
 
@@ -207,9 +207,9 @@ StampedPose SequenceWriter::add_pose(double t, const Eigen::Isometry3d& pose) {
   }
   const Eigen::Quaterniond q(pose.linear());
   const Eigen::Vector3d p = pose.translation();
-  groundtruth_txt_ += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", t, p.x(), p.y(),
+  groundtruth_txt_ += fmt::format("{} {} {} {} {} {} {} {}\n", t, p.x(), p.y(),
                                   p.z(), q.x(), q.y(), q.z(), q.w());
-  // What a reader makes of the line just written (%.17g round-trips exactly).
+  // What a reader makes of the line just written ({} is the shortest text that reads back exactly).
   poses_.push_back(make_stamped_pose(t, p, q.x(), q.y(), q.z(), q.w()));
   return poses_.back();
 }
@@ -228,7 +228,7 @@ fs::path SequenceWriter::add_depth(double t, const DepthImage& depth) {
   for (size_t i = 0; i < units.size(); ++i) units[i] = depth_units(depth.depth[i], camera_.depth_scale);
   const std::string name = fmt::format("depth/{:06d}.png", frames_);
   write_depth_png(dir_ / name, k.width, k.height, units);
-  depth_txt_ += fmt::format("{:.17g} {}\n", t, name);
+  depth_txt_ += fmt::format("{} {}\n", t, name);
   ++frames_;
   last_depth_t_ = t;
   return dir_ / name;

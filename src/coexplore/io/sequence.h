@@ -34,7 +34,7 @@ struct SequenceCamera {
 
 /// Reads camera.yaml (strict keys, every key required); errors name the file and key.
 SequenceCamera read_sequence_camera(const std::filesystem::path& file);
-/// camera.yaml's text, every number at full precision (a reader gets `camera` back exactly).
+/// camera.yaml's text, each number the shortest that reads back exactly (a reader gets `camera` back).
 std::string sequence_camera_yaml(const SequenceCamera& camera);
 
 /// One line of depth.txt.
