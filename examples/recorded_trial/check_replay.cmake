@@ -24,40 +24,24 @@ function(without_plan_ms file var)
 endfunction()
 without_plan_ms(${WORK}/replay/plans.csv got)
 without_plan_ms(${SRC}/examples/recorded_trial/expected_plans.csv want)
-if(NOT got STREQUAL want)
+if(NOT got STREQUAL want OR NOT got MATCHES "^t,x,y,z,yaw,chosen,outcome,score\n")
   message(FATAL_ERROR "the replay chose otherwise than the recorded trial:\n${got}\nexpected:\n${want}")
-endif()
-if(NOT got MATCHES "^t,x,y,z,yaw,chosen,outcome,score\n")
-  message(FATAL_ERROR "plans.csv header: ${got}")
 endif()
 
 # Bad input: one line `coexplore: error: ...` naming the problem, exit 1, no output.
-function(expect_failure name needle)
-  execute_process(COMMAND ${CLI} replay ${ARGN} --out ${WORK}/${name}
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  string(STRIP "${err}" err)
-  if(NOT rc EQUAL 1)
-    message(FATAL_ERROR "${name}: expected exit 1, got ${rc}: ${err}")
-  endif()
-  if(NOT err MATCHES "^coexplore: error: [^\n]*${needle}[^\n]*$")
-    message(FATAL_ERROR "${name}: expected one error line containing '${needle}', got: ${err}")
-  endif()
-  if(EXISTS ${WORK}/${name})
-    message(FATAL_ERROR "${name}: partial output written")
-  endif()
-endfunction()
+include(${SRC}/examples/cli_checks.cmake)
 
-expect_failure(no_human "not a sequence folder" --config ${rec}/config.yaml --human ${WORK}/nowhere --robot ${rec}/robot)
-expect_failure(bad_objective "unknown objective" --config ${rec}/config.yaml --human ${rec}/human --robot ${rec}/robot
+expect_cli_failure(replay no_human "not a sequence folder" --config ${rec}/config.yaml --human ${WORK}/nowhere --robot ${rec}/robot)
+expect_cli_failure(replay bad_objective "unknown objective" --config ${rec}/config.yaml --human ${rec}/human --robot ${rec}/robot
                --objective best)
 file(READ ${rec}/config.yaml config)
 file(WRITE ${WORK}/typo.yaml "${config}  max_pose_gp: 1\n")
-expect_failure(typo "replay.max_pose_gp: unknown key" --config ${WORK}/typo.yaml --human ${rec}/human
+expect_cli_failure(replay typo "replay.max_pose_gp: unknown key" --config ${WORK}/typo.yaml --human ${rec}/human
                --robot ${rec}/robot)
 # A robot sequence whose poses go back in time on line 3.
 file(COPY ${rec}/robot/ DESTINATION ${WORK}/unsorted_robot)
 file(WRITE ${WORK}/unsorted_robot/groundtruth.txt "# t tx ty tz qx qy qz qw\n0.5 0 0 1 0 0 0 1\n0.2 0 0 1 0 0 0 1\n")
-expect_failure(unsorted "groundtruth.txt:3: time stamp 0.2 is not later" --config ${rec}/config.yaml --human ${rec}/human
+expect_cli_failure(replay unsorted "groundtruth.txt:3: time stamp 0.2 is not later" --config ${rec}/config.yaml --human ${rec}/human
                --robot ${WORK}/unsorted_robot)
 file(WRITE ${WORK}/a_file "x")
 execute_process(COMMAND ${CLI} replay --config ${rec}/config.yaml --human ${rec}/human --robot ${rec}/robot

@@ -29,19 +29,9 @@ if(leftovers)
 endif()
 
 # Bad input: one line `coexplore: error: ...` naming the problem, exit 1, no output.
+include(${SRC}/examples/cli_checks.cmake)
 function(expect_failure name needle)
-  execute_process(COMMAND ${CLI} map ${ARGN} --out ${WORK}/${name}
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  string(STRIP "${err}" err)
-  if(rc EQUAL 0)
-    message(FATAL_ERROR "${name}: expected failure, got success")
-  endif()
-  if(NOT err MATCHES "^coexplore: error: [^\n]*${needle}[^\n]*$")
-    message(FATAL_ERROR "${name}: expected one error line containing '${needle}', got: ${err}")
-  endif()
-  if(EXISTS ${WORK}/${name})
-    message(FATAL_ERROR "${name}: partial output written")
-  endif()
+  expect_cli_failure(map ${name} "${needle}" ${ARGN})
 endfunction()
 
 file(READ ${scene}/config.yaml config)

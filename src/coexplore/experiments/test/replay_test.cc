@@ -46,6 +46,30 @@ void write_sequence(const fs::path& dir, const Intrinsics& k, const std::vector<
   w.finish();
 }
 
+// A camera 0.1 m off the origin of an 8 m grid seeing a plane 2 m ahead in
+// every pixel: the small sequences of the schedule and error tests.
+struct PlaneAhead {
+  TempDir tmp;
+  ReplayConfig config = every_pixel_config({-4, -4, -4}, {4, 4, 4}, 0.2);
+  Intrinsics k = config.engine.map.robot.camera.intrinsics();
+  DepthImage depth{k.width, k.height, std::vector<float>(k.width * k.height, 2.0f)};
+  Eigen::Isometry3d pose = camera_pose_from_yaw({0.1, 0.1, 0.1}, 0.3);
+
+  // Writes sequence `name`: the pose at each of `pose_stamps`, the image at each of `frame_stamps`.
+  void write(const std::string& name, const std::vector<double>& pose_stamps, const std::vector<double>& frame_stamps,
+             const Eigen::Isometry3d* last_pose = nullptr) {
+    std::vector<std::pair<double, Eigen::Isometry3d>> poses;
+    for (double t : pose_stamps) poses.emplace_back(t, pose);
+    if (last_pose) poses.back().second = *last_pose;
+    std::vector<std::pair<double, DepthImage>> frames;
+    for (double t : frame_stamps) frames.emplace_back(t, depth);
+    write_sequence(tmp / name, k, poses, frames);
+  }
+  ReplayResult replay(const std::string& human, const std::string& robot) const {
+    return run_replay(config, read_sequence(tmp / human), read_sequence(tmp / robot));
+  }
+};
+
 // The TUM convention spelled out: X = (u - cx) Z / fx, Y = (v - cy) Z / fy.
 Eigen::Vector3d tum_point(const Intrinsics& k, int u, int v, double z) {
   return {(u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z};
@@ -217,17 +241,11 @@ TEST(Replay, MapEqualsOctomapFedTheSameFrames) {
 }
 
 TEST(Replay, FramesOutsideThePosesOrBeyondTheGapAreSkippedAndCounted) {
-  TempDir tmp;
-  ReplayConfig c = every_pixel_config({-4, -4, -4}, {4, 4, 4}, 0.2);
-  const Intrinsics k = c.engine.map.robot.camera.intrinsics();
-  const Eigen::Isometry3d pose = camera_pose_from_yaw({0.1, 0.1, 0.1}, 0.3);
-  const DepthImage d{k.width, k.height, std::vector<float>(k.width * k.height, 2.0f)};
-  write_sequence(tmp / "human", k, {{1.0, pose}}, {{0.5, d}, {1.0, d}, {1.5, d}});
+  PlaneAhead s;
+  s.write("human", {1.0}, {0.5, 1.0, 1.5});
   // Poses at 1.0-1.2 and 2.0-2.2 (a gap between), frames before, in, between and after.
-  std::vector<std::pair<double, Eigen::Isometry3d>> poses;
-  for (double t : {1.0, 1.1, 1.2, 2.0, 2.1, 2.2}) poses.emplace_back(t, pose);
-  write_sequence(tmp / "robot", k, poses, {{0.9, d}, {1.04, d}, {1.24, d}, {1.5, d}, {2.13, d}, {2.3, d}});
-  const ReplayResult r = run_replay(c, read_sequence(tmp / "human"), read_sequence(tmp / "robot"));
+  s.write("robot", {1.0, 1.1, 1.2, 2.0, 2.1, 2.2}, {0.9, 1.04, 1.24, 1.5, 2.13, 2.3});
+  const ReplayResult r = s.replay("human", "robot");
   EXPECT_EQ(r.counts["human"]["fused"], 1);
   EXPECT_EQ(r.counts["human"]["skipped_outside_poses"], 2);
   EXPECT_EQ(r.counts["robot"]["fused"], 3);  // 1.04, 1.24 (0.04 from a sample), 2.13
@@ -236,58 +254,43 @@ TEST(Replay, FramesOutsideThePosesOrBeyondTheGapAreSkippedAndCounted) {
   // Plans at 1.04 and 2.04 (1 Hz from the first robot frame).
   ASSERT_EQ(r.plans.size(), 2u);
   EXPECT_EQ(r.stats()["replay"]["robot"]["skipped_pose_gap"], 1);
-  c.max_pose_gap = 0.5;  // a wider gap admits the frame in between
-  EXPECT_EQ(run_replay(c, read_sequence(tmp / "human"), read_sequence(tmp / "robot")).counts["robot"]["fused"], 4);
+  s.config.max_pose_gap = 0.5;  // a wider gap admits the frame in between
+  EXPECT_EQ(s.replay("human", "robot").counts["robot"]["fused"], 4);
 }
 
 TEST(Replay, BadInputNamesTheProblemAndWritesNothing) {
-  TempDir tmp;
-  ReplayConfig c = every_pixel_config({-4, -4, -4}, {4, 4, 4}, 0.2);
-  const Intrinsics k = c.engine.map.robot.camera.intrinsics();
-  const DepthImage d{k.width, k.height, std::vector<float>(k.width * k.height, 2.0f)};
-  const Eigen::Isometry3d in = camera_pose_from_yaw({0.1, 0.1, 0.1}, 0.3);
+  PlaneAhead s;
   const Eigen::Isometry3d out = camera_pose_from_yaw({9, 0.1, 0.1}, 0.3);
-  write_sequence(tmp / "human", k, {{0.0, in}}, {{0.0, d}});
-  write_sequence(tmp / "robot", k, {{0.0, in}, {1.0, out}}, {{0.0, d}, {1.0, d}});
-  expect_error<std::runtime_error>(
-      [&] { run_replay(c, read_sequence(tmp / "human"), read_sequence(tmp / "robot")); },
-      "depth.txt:3: the robot camera at (9, 0.1, 0.1) at t = 1 lies outside the grid");
-  write_sequence(tmp / "late", k, {{5.0, in}}, {{5.0, d}});
-  expect_error<std::runtime_error>([&] { run_replay(c, read_sequence(tmp / "late"), read_sequence(tmp / "human")); },
+  s.write("human", {0.0}, {0.0});
+  s.write("robot", {0.0, 1.0}, {0.0, 1.0}, &out);
+  expect_error<std::runtime_error>([&] { s.replay("human", "robot"); },
+                                   "depth.txt:3: the robot camera at (9, 0.1, 0.1) at t = 1 lies outside the grid");
+  s.write("late", {5.0}, {5.0});
+  expect_error<std::runtime_error>([&] { s.replay("late", "human"); },
                                    "no frame within the pose stream at or after the human's first view");
-  write_sequence(tmp / "early", k, {{0.0, in}}, {{0.5, d}});
-  expect_error<std::runtime_error>([&] { run_replay(c, read_sequence(tmp / "early"), read_sequence(tmp / "human")); },
-                                   "no frame lies within the pose stream");
+  s.write("early", {0.0}, {0.5});
+  expect_error<std::runtime_error>([&] { s.replay("early", "human"); }, "no frame lies within the pose stream");
   // A corrupt image mid-sequence: an error naming it, and no output.
-  write_sequence(tmp / "robot2", k, {{0.0, in}, {1.0, in}}, {{0.0, d}, {1.0, d}});
-  testing::write_text(tmp / "robot2/depth/000001.png", "garbage");
-  expect_error<std::runtime_error>(
-      [&] {
-        const ReplayResult r = run_replay(c, read_sequence(tmp / "human"), read_sequence(tmp / "robot2"));
-        write_replay_outputs(r, tmp / "out");
-      },
-      "000001.png: not a PNG");
-  EXPECT_FALSE(fs::exists(tmp / "out"));
+  s.write("robot2", {0.0, 1.0}, {0.0, 1.0});
+  testing::write_text(s.tmp / "robot2/depth/000001.png", "garbage");
+  expect_error<std::runtime_error>([&] { write_replay_outputs(s.replay("human", "robot2"), s.tmp / "out"); },
+                                   "000001.png: not a PNG");
+  EXPECT_FALSE(fs::exists(s.tmp / "out"));
 }
 
 TEST(Replay, WritesEveryOutputWithThePlansHeader) {
-  TempDir tmp;
-  ReplayConfig c = every_pixel_config({-4, -4, -4}, {4, 4, 4}, 0.2);
-  const Intrinsics k = c.engine.map.robot.camera.intrinsics();
-  const DepthImage d{k.width, k.height, std::vector<float>(k.width * k.height, 2.0f)};
-  const Eigen::Isometry3d pose = camera_pose_from_yaw({0.1, 0.1, 0.1}, 0.3);
-  write_sequence(tmp / "human", k, {{0.0, pose}}, {{0.0, d}});
-  write_sequence(tmp / "robot", k, {{0.0, pose}, {3.0, pose}}, {{0.0, d}, {2.0, d}});
-  c.max_pose_gap = 5.0;
-  const ReplayResult r = run_replay(c, read_sequence(tmp / "human"), read_sequence(tmp / "robot"));
-  write_replay_outputs(r, tmp / "out");
+  PlaneAhead s;
+  s.write("human", {0.0}, {0.0});
+  s.write("robot", {0.0, 3.0}, {0.0, 2.0});
+  s.config.max_pose_gap = 5.0;
+  write_replay_outputs(s.replay("human", "robot"), s.tmp / "out");
   for (const char* f : {"plans.csv", "timeseries.csv", "map.bt", "cells.ply", "stats.json"}) {
-    EXPECT_TRUE(fs::exists(tmp / "out" / f)) << f;
+    EXPECT_TRUE(fs::exists(s.tmp / "out" / f)) << f;
   }
-  const std::string plans = testing::read_text(tmp / "out/plans.csv");
+  const std::string plans = testing::read_text(s.tmp / "out/plans.csv");
   EXPECT_EQ(plans.substr(0, plans.find('\n')), "t,x,y,z,yaw,chosen,outcome,score,plan_ms");
   EXPECT_EQ(std::count(plans.begin(), plans.end(), '\n'), 4);  // header + plans at 0, 1, 2
-  const std::string series = testing::read_text(tmp / "out/timeseries.csv");
+  const std::string series = testing::read_text(s.tmp / "out/timeseries.csv");
   EXPECT_EQ(series.substr(0, series.find('\n')), kTimeSeriesHeader);
 }
 

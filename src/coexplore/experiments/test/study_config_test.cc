@@ -38,16 +38,18 @@ TEST(StudyConfigTest, ShippedConfigsLoad) {
                   .trial.always_update_distance);
 }
 
+// The error a config of `text` gives (written as coexplore_cfg_bad.yaml).
+std::string message(const std::string& text) {
+  try {
+    load_study_config(write_config("bad", text));
+  } catch (const std::invalid_argument& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
 TEST(StudyConfigTest, MistakesAreNamed) {
   const std::string f = (fs::temp_directory_path() / "coexplore_cfg_bad.yaml").string();
-  auto message = [](const std::string& text) {
-    try {
-      load_study_config(write_config("bad", text));
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   EXPECT_EQ(message("study: {seeds: 3, colour: red}\n"),
             f + ":1: study.colour: unknown key (allowed: environments, objectives, seeds, first_seed, duration_s)");
   EXPECT_EQ(message("seed: 1\nstuddy: {seeds: 3}\n").rfind(f + ":1: seed: unknown top-level key (known: ", 0), 0u);
@@ -91,14 +93,6 @@ TEST(StudyConfigTest, AMovingHumanWalksAndSendsViews) {
 }
 
 TEST(StudyConfigTest, HumanPathMistakesAreNamed) {
-  auto message = [](const std::string& text) {
-    try {
-      load_study_config(write_config("badwalk", text));
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   const std::string envs = "study: {environments: [single_wall, cave]}\n";
   EXPECT_NE(message(envs + "human_path: {waypoints: {single_wall: [[1, 2]]}}\n")
                 .find("human_path.waypoints: no walk for environment 'cave'"),
