@@ -123,131 +123,184 @@ struct Event {
 
 }  // namespace
 
-ReplayResult run_replay(const ReplayConfig& config, const Sequence& human, const Sequence& robot,
-                        const ReplayProgress& progress) {
+namespace {
+
+// One replay: the event schedule, then each event through the engine.
+class ReplayRun {
+ public:
+  ReplayRun(const ReplayConfig& config, const Sequence& human, const Sequence& robot);
+  ReplayResult run(const ReplayProgress& progress);
+
+ private:
+  void schedule();
+  void fuse(const Sequence& seq, const std::pair<const DepthEntry*, StampedPose>& frame, bool is_human);
+  void plan(double t, const std::optional<RobotState>& state);
+  nlohmann::json counts() const;
+
+  const ReplayConfig& config_;
+  const Sequence &human_, &robot_;
+  ExplorerConfig engine_;
+  DepthCamera human_cam_, robot_cam_;
+  PosedFrames hf_, rf_;
+  std::vector<StampedState> states_;  // robot/state.txt, if the sequence has one
+  std::vector<Event> events_;
+  double t0_ = 0, t_end_ = 0;
+  ReplayResult out_;
+  RobotState last_;  // the newest row's or plan's state: a row keeps it across a gap in the poses
+  double last_plan_t_ = -INFINITY, last_plan_ms_ = 0.0;
+  int64_t before_view_ = 0, human_fused_ = 0, robot_fused_ = 0;
+  int64_t from_state_ = 0, from_poses_ = 0, no_pose_ = 0, invalid_ = 0;
+  std::map<std::string, int64_t> outcomes_;
+  std::string first_invalid_;
+};
+
+ExplorerConfig engine_for(const ReplayConfig& config, const Sequence& robot) {
   check_objective_name(config.objective);
   ExplorerConfig engine = config.engine;
   if (config.objective_camera_from_sequence) engine.map.robot.camera = sequence_camera(robot, engine.map.robot);
-  const GridGeometry grid = engine.map.grid.geometry();
-  const DepthCamera human_cam = sequence_camera(human, engine.map.human);
-  const DepthCamera robot_cam = sequence_camera(robot, engine.map.robot);
-  const PosedFrames hf = posed_frames(human, config.max_pose_gap, grid, "human");
-  const PosedFrames rf = posed_frames(robot, config.max_pose_gap, grid, "robot");
-  if (hf.frames.empty()) {
+  return engine;
+}
+
+ReplayRun::ReplayRun(const ReplayConfig& config, const Sequence& human, const Sequence& robot)
+    : config_(config),
+      human_(human),
+      robot_(robot),
+      engine_(engine_for(config, robot)),
+      human_cam_(sequence_camera(human, engine_.map.human)),
+      robot_cam_(sequence_camera(robot, engine_.map.robot)) {
+  const GridGeometry grid = engine_.map.grid.geometry();
+  hf_ = posed_frames(human, config.max_pose_gap, grid, "human");
+  rf_ = posed_frames(robot, config.max_pose_gap, grid, "robot");
+  states_ = read_robot_states(robot.dir / kStateFileName).value_or(std::vector<StampedState>{});
+  schedule();
+}
+
+// Human views and robot frames at their stamps; plans at the planning rate
+// and rows every second from the first robot frame at or after the first
+// view until the robot's last frame (rows: one mapping period on).
+void ReplayRun::schedule() {
+  if (hf_.frames.empty()) {
     throw std::runtime_error(fmt::format("{}: no frame lies within the pose stream (max_pose_gap {} s)",
-                                         human.dir.string(), config.max_pose_gap));
+                                         human_.dir.string(), config_.max_pose_gap));
   }
-  const double first_view = hf.frames.front().second.t;
-  std::vector<Event> events;
-  for (size_t i = 0; i < hf.frames.size(); ++i) events.push_back({hf.frames[i].second.t, kHumanView, i});
-  int64_t before_view = 0;
-  for (size_t i = 0; i < rf.frames.size(); ++i) {
-    if (rf.frames[i].second.t < first_view) {
-      ++before_view;  // the engine fuses robot frames only once the human has marked an ROI
+  const double first_view = hf_.frames.front().second.t;
+  for (size_t i = 0; i < hf_.frames.size(); ++i) events_.push_back({hf_.frames[i].second.t, kHumanView, i});
+  for (size_t i = 0; i < rf_.frames.size(); ++i) {
+    if (rf_.frames[i].second.t < first_view) {
+      ++before_view_;  // the engine fuses robot frames only once the human has marked an ROI
     } else {
-      events.push_back({rf.frames[i].second.t, kRobotFrame, i});
+      events_.push_back({rf_.frames[i].second.t, kRobotFrame, i});
     }
   }
-  if (static_cast<size_t>(before_view) == rf.frames.size()) {
+  if (static_cast<size_t>(before_view_) == rf_.frames.size()) {
     throw std::runtime_error(fmt::format("{}: no frame within the pose stream at or after the human's first view "
                                          "(t = {})",
-                                         robot.dir.string(), first_view));
+                                         robot_.dir.string(), first_view));
   }
-  // Plans at the planning rate and rows every second, from the first moment
-  // both streams run until the robot's last frame (rows: one mapping period on).
-  const std::optional<std::vector<StampedState>> recorded = read_robot_states(robot.dir / kStateFileName);
-  const std::vector<StampedState> states = recorded.value_or(std::vector<StampedState>{});
-  const auto first_robot = std::find_if(rf.frames.begin(), rf.frames.end(),
-                                        [&](const auto& f) { return f.second.t >= first_view; });
-  const double t0 = first_robot->second.t;
-  const double t_end = rf.frames.back().second.t;
-  const double rate = engine.planner.planning_rate_hz;
-  for (int64_t n = 0; t0 + static_cast<double>(n) / rate <= t_end; ++n) {
-    events.push_back({t0 + static_cast<double>(n) / rate, kPlan, static_cast<size_t>(n)});
+  const auto& first = rf_.frames[static_cast<size_t>(before_view_)].second;
+  t0_ = first.t;
+  t_end_ = rf_.frames.back().second.t;
+  last_ = RobotState::At(first.position, camera_yaw(first.isometry()));
+  const double rate = engine_.planner.planning_rate_hz;
+  for (int64_t n = 0; t0_ + static_cast<double>(n) / rate <= t_end_; ++n) {
+    events_.push_back({t0_ + static_cast<double>(n) / rate, kPlan, static_cast<size_t>(n)});
   }
-  for (int64_t n = 0; t0 + static_cast<double>(n) <= t_end + engine.planner.mapping_period() + 1e-6; ++n) {
-    events.push_back({t0 + static_cast<double>(n), kRow, static_cast<size_t>(n)});
+  for (int64_t n = 0; t0_ + static_cast<double>(n) <= t_end_ + engine_.planner.mapping_period() + 1e-6; ++n) {
+    events_.push_back({t0_ + static_cast<double>(n), kRow, static_cast<size_t>(n)});
   }
-  std::stable_sort(events.begin(), events.end(),
+  std::stable_sort(events_.begin(), events_.end(),
                    [](const Event& a, const Event& b) { return a.t < b.t || (a.t == b.t && a.kind < b.kind); });
+}
 
-  ReplayResult out;
-  // The state of the newest row or plan: a row keeps it across a gap in the poses.
-  RobotState last = RobotState::At(first_robot->second.position, camera_yaw(first_robot->second.isometry()));
-  out.explorer = std::make_unique<Explorer>(engine, config.objective);
-  Explorer& ex = *out.explorer;
-  int64_t human_fused = 0, robot_fused = 0, from_state = 0, from_poses = 0, no_pose = 0, invalid = 0;
-  std::map<std::string, int64_t> outcomes;
-  std::string first_invalid;
-  double last_plan_t = -INFINITY, last_plan_ms = 0.0;
-  auto fuse = [&](const Sequence& seq, const std::pair<const DepthEntry*, StampedPose>& f, bool is_human) {
-    const DepthImage depth = seq.read_depth(*f.first);
-    try {
-      if (is_human) {
-        ex.add_human_view(f.second.t, f.second.isometry(), depth, human_cam);
-      } else {
-        ex.add_robot_frame(f.second.t, f.second.isometry(), depth, robot_cam);
-      }
-    } catch (const std::exception& err) {
-      throw std::runtime_error(fmt::format("{}:{}: {}", (seq.dir / "depth.txt").string(), f.first->line, err.what()));
-    }
-  };
-  for (size_t k = 0; k < events.size(); ++k) {
-    const Event& e = events[k];
-    if (e.kind == kHumanView) {
-      fuse(human, hf.frames[e.index], true);
-      ++human_fused;
-    } else if (e.kind == kRobotFrame) {
-      fuse(robot, rf.frames[e.index], false);
-      ++robot_fused;
+void ReplayRun::fuse(const Sequence& seq, const std::pair<const DepthEntry*, StampedPose>& f, bool is_human) {
+  const DepthImage depth = seq.read_depth(*f.first);
+  try {
+    if (is_human) {
+      out_.explorer->add_human_view(f.second.t, f.second.isometry(), depth, human_cam_);
     } else {
-      const std::optional<RobotState> s = recorded_robot_state(robot.poses, states, e.t, config.max_pose_gap);
-      if (s) last = *s;
-      if (e.kind == kRow) {
-        const OccupancyGrid& map = ex.map();
-        out.series.push_back({e.t, map.roi_entropy_bits(), map.map_entropy_bits(), last.position.x(),
-                              last.position.y(), last.position.z(), last.yaw, e.t == last_plan_t ? last_plan_ms : 0.0});
-      } else if (!s) {
-        ++no_pose;
+      out_.explorer->add_robot_frame(f.second.t, f.second.isometry(), depth, robot_cam_);
+    }
+  } catch (const std::exception& err) {
+    throw std::runtime_error(fmt::format("{}:{}: {}", (seq.dir / "depth.txt").string(), f.first->line, err.what()));
+  }
+}
+
+void ReplayRun::plan(double t, const std::optional<RobotState>& s) {
+  if (!s) {
+    ++no_pose_;
+    return;
+  }
+  PlanRow row{t, s->position.x(), s->position.y(), s->position.z(), s->yaw, -1, "", NAN, 0.0};
+  ++(state_sample_at(states_, t) ? from_state_ : from_poses_);
+  try {
+    const Plan p = out_.explorer->plan(t, *s);
+    row.chosen = p.library_index;
+    row.outcome = to_string(p.outcome());
+    row.score = p.score();
+    row.plan_ms = last_plan_ms_ = p.planning_ms();
+    last_plan_t_ = t;
+  } catch (const std::invalid_argument& err) {
+    // A recorded pose the planner cannot start from (in a cell the map holds
+    // occupied, outside the map): listed, not planned.
+    row.outcome = "invalid_state";
+    if (invalid_++ == 0) first_invalid_ = err.what();
+  }
+  ++outcomes_[row.outcome];
+  out_.plans.push_back(row);
+}
+
+ReplayResult ReplayRun::run(const ReplayProgress& progress) {
+  out_.explorer = std::make_unique<Explorer>(engine_, config_.objective);
+  for (size_t k = 0; k < events_.size(); ++k) {
+    const Event& e = events_[k];
+    if (e.kind == kHumanView) {
+      fuse(human_, hf_.frames[e.index], true);
+      ++human_fused_;
+    } else if (e.kind == kRobotFrame) {
+      fuse(robot_, rf_.frames[e.index], false);
+      ++robot_fused_;
+    } else {
+      const std::optional<RobotState> s = recorded_robot_state(robot_.poses, states_, e.t, config_.max_pose_gap);
+      if (s) last_ = *s;
+      if (e.kind == kPlan) {
+        plan(e.t, s);
       } else {
-        PlanRow row{e.t, s->position.x(), s->position.y(), s->position.z(), s->yaw, -1, "", NAN, 0.0};
-        ++(state_sample_at(states, e.t) ? from_state : from_poses);
-        try {
-          const Plan p = ex.plan(e.t, *s);
-          row.chosen = p.library_index;
-          row.outcome = to_string(p.outcome());
-          row.score = p.score();
-          row.plan_ms = p.planning_ms();
-          last_plan_t = e.t;
-          last_plan_ms = p.planning_ms();
-        } catch (const std::invalid_argument& err) {
-          // A recorded pose the planner cannot start from (in a cell the map
-          // holds occupied, outside the map): listed, not planned.
-          row.outcome = "invalid_state";
-          if (invalid++ == 0) first_invalid = err.what();
-        }
-        ++outcomes[row.outcome];
-        out.plans.push_back(row);
+        const OccupancyGrid& map = out_.explorer->map();
+        out_.series.push_back({e.t, map.roi_entropy_bits(), map.map_entropy_bits(), last_.position.x(),
+                               last_.position.y(), last_.position.z(), last_.yaw,
+                               e.t == last_plan_t_ ? last_plan_ms_ : 0.0});
       }
     }
-    if (progress) progress(k + 1, events.size());
+    if (progress) progress(k + 1, events_.size());
   }
-  out.counts = {{"objective", config.objective},
-                {"max_pose_gap", config.max_pose_gap},
-                {"t_start", t0},
-                {"t_end", t_end},
-                {"human", frame_counts(human, hf, human_fused)},
-                {"robot", frame_counts(robot, rf, robot_fused)},
-                {"plans",
-                 {{"rows", out.plans.size()},
-                  {"from_recorded_state", from_state},
-                  {"from_poses", from_poses},
-                  {"skipped_no_pose", no_pose},
-                  {"invalid_state", invalid},
-                  {"first_invalid_state", first_invalid},
-                  {"outcomes", outcomes}}}};
-  out.counts["robot"]["skipped_before_first_view"] = before_view;
-  return out;
+  out_.counts = counts();
+  return std::move(out_);
+}
+
+nlohmann::json ReplayRun::counts() const {
+  nlohmann::json c = {{"objective", config_.objective},
+                      {"max_pose_gap", config_.max_pose_gap},
+                      {"t_start", t0_},
+                      {"t_end", t_end_},
+                      {"human", frame_counts(human_, hf_, human_fused_)},
+                      {"robot", frame_counts(robot_, rf_, robot_fused_)},
+                      {"plans",
+                       {{"rows", out_.plans.size()},
+                        {"from_recorded_state", from_state_},
+                        {"from_poses", from_poses_},
+                        {"skipped_no_pose", no_pose_},
+                        {"invalid_state", invalid_},
+                        {"first_invalid_state", first_invalid_},
+                        {"outcomes", outcomes_}}}};
+  c["robot"]["skipped_before_first_view"] = before_view_;
+  return c;
+}
+
+}  // namespace
+
+ReplayResult run_replay(const ReplayConfig& config, const Sequence& human, const Sequence& robot,
+                        const ReplayProgress& progress) {
+  return ReplayRun(config, human, robot).run(progress);
 }
 
 void write_replay_outputs(const ReplayResult& r, const fs::path& dir) {

@@ -82,8 +82,13 @@ TrialRecorder::TrialRecorder(const fs::path& dir, const ExplorerConfig& engine, 
   fs::create_directories(fs::absolute(dir_).parent_path());
   staging_ = temporary_path_for(fs::absolute(dir_));
   fs::create_directory(staging_);
-  human_ = std::make_unique<SequenceWriter>(staging_ / "human", sequence_camera(human_cam_));
-  robot_ = std::make_unique<SequenceWriter>(staging_ / "robot", sequence_camera(robot_cam_));
+  try {
+    human_ = std::make_unique<SequenceWriter>(staging_ / "human", sequence_camera(human_cam_));
+    robot_ = std::make_unique<SequenceWriter>(staging_ / "robot", sequence_camera(robot_cam_));
+  } catch (...) {
+    fs::remove_all(staging_, ec);  // no destructor runs for a constructor that throws
+    throw;
+  }
   states_ = "# t x y z yaw v_x v_z yaw_rate a_x a_z yaw_accel (the robot's state at each mapping step: replay plans from it)\n";
 }
 
