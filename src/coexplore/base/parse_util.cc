@@ -12,18 +12,37 @@ namespace coexplore::io_detail {
 
 std::string read_whole_file(const std::filesystem::path& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (st.type() == std::filesystem::file_type::not_found) {
     throw std::runtime_error(fmt::format("{}: no such file", path.string()));
   }
-  if (std::filesystem::is_directory(path, ec)) {
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot open: {}", path.string(), ec.message()));
+  if (st.type() == std::filesystem::file_type::directory) {
     throw std::runtime_error(fmt::format("{}: is a directory, expected a file", path.string()));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(fmt::format("{}: read error", path.string()));
+  if (in.bad()) throw std::runtime_error(fmt::format("{}: read error: {}", path.string(), std::strerror(errno)));
   return std::move(buffer).str();
+}
+
+void check_count_fits(uint64_t count, uint64_t item_size, uint64_t available, std::string_view what,
+                      std::string_view unit) {
+  if (item_size == 0 || count <= available / item_size) return;
+  throw std::invalid_argument(fmt::format("{}: {} items of {} {} need more than the {} {} left", what, count,
+                                          item_size, unit, available, unit));
+}
+
+std::string printable(std::string_view bytes, size_t max) {
+  std::string out;
+  for (unsigned char c : bytes) {
+    if (out.size() >= max) return out + "...";
+    if (c >= 0x20 && c < 0x7f) out.push_back(static_cast<char>(c));
+    else out += fmt::format("\\x{:02x}", c);
+  }
+  return out;
 }
 
 int scalar_size(Scalar s) {

@@ -20,8 +20,19 @@ namespace coexplore::io_detail {
 static_assert(std::endian::native == std::endian::little,
               "the binary readers assume a little-endian host");
 
-/// The whole file; throws std::runtime_error "PATH: no such file" etc.
+/// The whole file; throws std::runtime_error "PATH: problem", the problem being
+/// the system's (no such file, too many levels of symbolic links, ...).
 std::string read_whole_file(const std::filesystem::path& path);
+
+/// Throws std::invalid_argument "<what>: N items of S <unit> need more than the
+/// A <unit> left" unless count * item_size <= available (no overflow): the bound
+/// every count read from a file is checked against before looping or allocating.
+void check_count_fits(uint64_t count, uint64_t item_size, uint64_t available, std::string_view what,
+                      std::string_view unit = "bytes");
+
+/// `bytes` fit to quote in a one-line message: printable ASCII as is, any other
+/// byte as \xNN, cut after `max` characters with "...".
+std::string printable(std::string_view bytes, size_t max = 40);
 
 /// Numeric scalar types of PLY and PCD.
 enum class Scalar { kI8, kU8, kI16, kU16, kI32, kU32, kI64, kU64, kF32, kF64 };
@@ -42,6 +53,8 @@ class TokenReader {
   /// The next number, or nullopt at the end; throws std::invalid_argument
   /// quoting a token that is not a number.
   std::optional<double> next();
+  /// The offset of the next unread byte.
+  size_t position() const { return pos_; }
 
  private:
   std::string_view text_;

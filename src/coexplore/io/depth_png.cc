@@ -1,6 +1,8 @@
 #include "coexplore/io/depth_png.h"
 
 #include <array>
+#include <cstring>
+#include <limits>
 #include <cmath>
 #include <fmt/format.h>
 #include <memory>
@@ -12,33 +14,60 @@
 
 namespace coexplore {
 
-DepthImage read_depth_png(const std::filesystem::path& path, double scale) {
+namespace {
+
+uint32_t be32(const unsigned char* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
+
+// Checks the IHDR chunk before any decoding, so that a header cannot make the
+// decoder allocate what the file cannot hold: deflate expands its input at most
+// 1032-fold, which bounds the scanline bytes the file's size can carry.
+void check_png_header(std::string_view bytes) {
+  static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0) {
+    throw std::invalid_argument("not a PNG file (bad signature)");
+  }
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (bytes.size() < 33 || be32(p + 8) != 13 || std::memcmp(p + 12, "IHDR", 4) != 0) {
+    throw std::invalid_argument("bad PNG header (no 13-byte IHDR chunk first)");
+  }
+  const uint64_t w = be32(p + 16), h = be32(p + 20);
+  const int bit_depth = p[24], colour_type = p[25];
+  if (w == 0 || h == 0) throw std::invalid_argument(fmt::format("PNG header says {} x {} pixels: no image", w, h));
+  constexpr uint64_t kMaxSide = 1 << 24;  // stb_image's limit
+  if (w > kMaxSide || h > kMaxSide) {
+    throw std::invalid_argument(fmt::format("PNG header says {} x {} pixels, more than {} on a side", w, h, kMaxSide));
+  }
+  if (bit_depth != 16) {
+    throw std::invalid_argument(fmt::format("depth PNG must be 16-bit, this one is {}-bit", bit_depth));
+  }
+  if (colour_type != 0) {
+    const int channels = colour_type == 2 ? 3 : colour_type == 4 ? 2 : colour_type == 6 ? 4 : 0;
+    throw std::invalid_argument(channels > 0 ? fmt::format("depth PNG must have one channel, this one has {}", channels)
+                                             : fmt::format("depth PNG must be greyscale, colour type is {}", colour_type));
+  }
+  const uint64_t scanlines = h * (1 + 2 * w);
+  if (scanlines / 1032 > bytes.size()) {
+    throw std::invalid_argument(fmt::format(
+        "PNG header says {} x {} pixels ({:.1f} GB of 16-bit samples), more than its {} bytes can hold", w, h,
+        double(scanlines) / 1e9, bytes.size()));
+  }
+}
+
+}  // namespace
+
+DepthImage decode_depth_png(std::string_view bytes, double scale) {
   if (!(scale > 0.0 && std::isfinite(scale))) {
     throw std::invalid_argument(fmt::format("depth scale must be positive, got {}", scale));
   }
-  // Read the bytes ourselves so that a missing file gets a clear message.
-  const std::string bytes = io_detail::read_whole_file(path);
+  check_png_header(bytes);
   const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
+  if (bytes.size() > size_t(std::numeric_limits<int>::max())) throw std::invalid_argument("PNG file larger than 2 GB");
   const int len = static_cast<int>(bytes.size());
-  static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0) {
-    throw std::runtime_error(fmt::format("{}: not a PNG file (bad signature)", path.string()));
-  }
   int w = 0, h = 0, channels = 0;
-  if (!stbi_info_from_memory(data, len, &w, &h, &channels)) {
-    throw std::runtime_error(fmt::format("{}: bad PNG header: {}", path.string(), stbi_failure_reason()));
-  }
-  if (!stbi_is_16_bit_from_memory(data, len)) {
-    throw std::runtime_error(fmt::format("{}: depth PNG must be 16-bit, this one is 8-bit", path.string()));
-  }
-  if (channels != 1) {
-    throw std::runtime_error(fmt::format("{}: depth PNG must have one channel, this one has {}", path.string(), channels));
-  }
   std::unique_ptr<stbi_us, void (*)(void*)> pixels(stbi_load_16_from_memory(data, len, &w, &h, &channels, 1),
                                                    stbi_image_free);
   if (!pixels) {
-    throw std::runtime_error(fmt::format("{}: cannot decode PNG (truncated or corrupt): {}", path.string(),
-                                         stbi_failure_reason()));
+    throw std::invalid_argument(fmt::format("cannot decode PNG (truncated or corrupt): {}", stbi_failure_reason()));
   }
   DepthImage image;
   image.width = w;
@@ -46,6 +75,19 @@ DepthImage read_depth_png(const std::filesystem::path& path, double scale) {
   image.depth.resize(static_cast<size_t>(w) * h);
   for (size_t i = 0; i < image.depth.size(); ++i) image.depth[i] = static_cast<float>(pixels.get()[i] * scale);
   return image;
+}
+
+DepthImage read_depth_png(const std::filesystem::path& path, double scale) {
+  if (!(scale > 0.0 && std::isfinite(scale))) {
+    throw std::invalid_argument(fmt::format("depth scale must be positive, got {}", scale));
+  }
+  // Read the bytes ourselves so that a missing file gets a clear message.
+  const std::string bytes = io_detail::read_whole_file(path);
+  try {
+    return decode_depth_png(bytes, scale);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(fmt::format("{}: {}", path.string(), e.what()));
+  }
 }
 
 namespace {

@@ -1,6 +1,7 @@
 // PLY point clouds: the header grammar of Turk's format, ASCII and binary
 // little-endian bodies, x/y/z of the vertex element.
 #include <array>
+#include <cmath>
 #include <fmt/format.h>
 #include <ostream>
 #include <stdexcept>
@@ -45,7 +46,7 @@ int64_t parse_count(std::string_view word, int line_no) {
   int64_t n = -1;
   const auto [ptr, ec] = std::from_chars(word.data(), word.data() + word.size(), n);
   if (ec != std::errc() || ptr != word.data() + word.size() || n < 0) {
-    throw std::invalid_argument(fmt::format("header line {}: bad element count '{}'", line_no, word));
+    throw std::invalid_argument(fmt::format("header line {}: bad element count '{}'", line_no, printable(word)));
   }
   return n;
 }
@@ -67,7 +68,8 @@ std::vector<PlyElement> parse_header(std::string_view text, bool& binary, size_t
       if (w.size() < 2) throw std::invalid_argument(fmt::format("header line {}: bad format line", line_no));
       if (w[1] == "ascii") binary = false;
       else if (w[1] == "binary_little_endian") binary = true;
-      else throw std::invalid_argument(fmt::format("unsupported PLY format '{}' (ascii or binary_little_endian)", w[1]));
+      else throw std::invalid_argument(
+          fmt::format("unsupported PLY format '{}' (ascii or binary_little_endian)", printable(w[1])));
       have_format = true;
     } else if (w[0] == "element") {
       if (w.size() != 3) throw std::invalid_argument(fmt::format("header line {}: bad element line", line_no));
@@ -81,14 +83,14 @@ std::vector<PlyElement> parse_header(std::string_view text, bool& binary, size_t
         p = {std::string(w[4]), *it, true, *ct};
       } else if (w.size() == 3) {
         auto t = ply_scalar(w[1]);
-        if (!t) throw std::invalid_argument(fmt::format("header line {}: unknown property type '{}'", line_no, w[1]));
+        if (!t) throw std::invalid_argument(fmt::format("header line {}: unknown property type '{}'", line_no, printable(w[1])));
         p = {std::string(w[2]), *t, false, Scalar::kU8};
       } else {
         throw std::invalid_argument(fmt::format("header line {}: bad property line", line_no));
       }
       elements.back().props.push_back(p);
     } else {
-      throw std::invalid_argument(fmt::format("header line {}: unknown keyword '{}'", line_no, w[0]));
+      throw std::invalid_argument(fmt::format("header line {}: unknown keyword '{}'", line_no, printable(w[0])));
     }
   }
   if (!have_format) throw std::invalid_argument("PLY header has no 'format' line");
@@ -96,116 +98,147 @@ std::vector<PlyElement> parse_header(std::string_view text, bool& binary, size_t
   return elements;
 }
 
-// Binary body: skips one element instance starting at `at`; returns its end.
-size_t skip_binary_instance(std::string_view data, size_t at, const PlyElement& e, int64_t k) {
-  auto check = [&](size_t end) {
-    if (end > data.size()) {
-      throw std::invalid_argument(
-          fmt::format("truncated data: element '{}' {} of {} is incomplete", e.name, k, e.count));
+// The x, y, z property indices of the vertex element.
+std::array<int, 3> xyz_properties(const PlyElement& vertex) {
+  std::array<int, 3> axis{-1, -1, -1};
+  for (size_t i = 0; i < vertex.props.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      if (vertex.props[i].name == std::string(1, char('x' + a))) {
+        if (vertex.props[i].is_list) throw std::invalid_argument("vertex property x/y/z is a list");
+        axis[a] = static_cast<int>(i);
+      }
     }
-  };
-  for (const PlyProperty& p : e.props) {
-    if (p.is_list) {
-      const int cs = scalar_size(p.count_type);
-      check(at + cs);
-      const double n = decode_scalar(data.data() + at, p.count_type);
-      if (n < 0) throw std::invalid_argument(fmt::format("negative list length in element '{}'", e.name));
-      at += cs + static_cast<size_t>(n) * scalar_size(p.type);
-    } else {
-      at += scalar_size(p.type);
-    }
-    check(at);
   }
-  return at;
+  for (int a = 0; a < 3; ++a) {
+    if (axis[a] < 0) throw std::invalid_argument(fmt::format("vertex element has no '{}' property", char('x' + a)));
+  }
+  return axis;
 }
 
+// A list length read from the body: a whole number >= 0 (any count type).
+uint64_t list_length(double n, const PlyElement& e, int64_t k) {
+  if (!(n >= 0 && n == std::floor(n) && n < 0x1p64)) {
+    throw std::invalid_argument(fmt::format("element '{}' {}: bad list length {}", printable(e.name), k, n));
+  }
+  return static_cast<uint64_t>(n);
+}
+
+// Reads the body element by element, keeping the vertices' x, y, z. Every count
+// is checked against the bytes (binary) or tokens (ASCII) left before it is
+// looped over, so a header cannot make the reader loop or allocate beyond the file.
+class PlyBody {
+ public:
+  PlyBody(std::string_view text, size_t pos, bool binary) : text_(text), pos_(pos), binary_(binary), tokens_(text, pos) {}
+
+  void read(const PlyElement& e, const std::array<int, 3>* axis, PointCloud& cloud) {
+    // Each instance takes at least its scalars and list counts: their bytes, or
+    // as many numbers, of at least two characters each (a digit and a separator).
+    uint64_t min_size = 0;
+    bool fixed = true;
+    for (const PlyProperty& p : e.props) {
+      min_size += binary_ ? scalar_size(p.is_list ? p.count_type : p.type) : 1;
+      fixed = fixed && !p.is_list;
+    }
+    const uint64_t left = binary_ ? text_.size() - pos_ : (text_.size() - tokens_.position() + 1) / 2;
+    check_count_fits(uint64_t(e.count), min_size, left, fmt::format("truncated data: element '{}'", printable(e.name)),
+                     binary_ ? "bytes" : "numbers");
+    if (fixed && binary_ && !axis) {
+      pos_ += e.count * min_size;  // nothing to read: skip the whole element at once
+      return;
+    }
+    if (min_size == 0) return;  // no properties: nothing to read
+    if (axis) cloud.points.reserve(e.count);
+    std::array<double, 3> xyz{};
+    for (int64_t k = 0; k < e.count; ++k) {
+      for (size_t i = 0; i < e.props.size(); ++i) {
+        const PlyProperty& p = e.props[i];
+        if (p.is_list) {
+          skip_list(list_length(scalar(p.count_type, e, k), e, k), p.type, e, k);
+          continue;
+        }
+        const double v = scalar(p.type, e, k);
+        if (axis) {
+          for (int a = 0; a < 3; ++a) {
+            if ((*axis)[a] == int(i)) xyz[a] = v;
+          }
+        }
+      }
+      if (axis) cloud.points.emplace_back(float(xyz[0]), float(xyz[1]), float(xyz[2]));
+    }
+  }
+
+  // Fails if anything but (ASCII) whitespace follows the last element.
+  void expect_end(const std::vector<PlyElement>& elements) {
+    const bool more = binary_ ? pos_ < text_.size() : tokens_.next().has_value();
+    if (!more) return;
+    std::string declared;
+    for (const auto& e : elements) declared += fmt::format("{}{} '{}'", declared.empty() ? "" : ", ", e.count, printable(e.name));
+    throw std::invalid_argument(fmt::format("trailing data after the declared elements ({}){}", declared,
+                                            binary_ ? fmt::format(": {} bytes left", text_.size() - pos_) : ""));
+  }
+
+ private:
+  double scalar(Scalar type, const PlyElement& e, int64_t k) {
+    if (!binary_) {
+      const auto v = tokens_.next();
+      if (!v) throw truncated(e, k);
+      return *v;
+    }
+    if (size_t(scalar_size(type)) > text_.size() - pos_) throw truncated(e, k);
+    const double v = decode_scalar(text_.data() + pos_, type);
+    pos_ += scalar_size(type);
+    return v;
+  }
+
+  void skip_list(uint64_t n, Scalar type, const PlyElement& e, int64_t k) {
+    if (binary_) {
+      if (n > (text_.size() - pos_) / scalar_size(type)) throw truncated(e, k);
+      pos_ += n * scalar_size(type);
+      return;
+    }
+    if (n > text_.size() - tokens_.position()) throw truncated(e, k);  // a token is at least one byte
+    for (uint64_t j = 0; j < n; ++j) scalar(type, e, k);
+  }
+
+  std::invalid_argument truncated(const PlyElement& e, int64_t k) const {
+    return std::invalid_argument(
+        fmt::format("truncated data: {} '{}' elements declared, file ends in {} {}", e.count, printable(e.name),
+                    printable(e.name), k));
+  }
+
+  std::string_view text_;
+  size_t pos_;
+  bool binary_;
+  TokenReader tokens_;
+};
+
 }  // namespace
+
+PointCloud parse_ply(std::string_view text) {
+  bool binary = false;
+  size_t pos = 0;
+  const std::vector<PlyElement> elements = parse_header(text, binary, pos);
+  const PlyElement* vertex = nullptr;
+  for (const PlyElement& e : elements) {
+    if (e.name != "vertex") continue;
+    if (vertex) throw std::invalid_argument("PLY header declares two 'vertex' elements");
+    vertex = &e;
+  }
+  if (!vertex) throw std::invalid_argument("PLY file has no 'vertex' element");
+  const std::array<int, 3> axis = xyz_properties(*vertex);
+  if (vertex->count == 0) throw std::invalid_argument("point cloud is empty (0 vertices)");
+  PointCloud cloud;
+  PlyBody body(text, pos, binary);
+  for (const PlyElement& e : elements) body.read(e, &e == vertex ? &axis : nullptr, cloud);
+  body.expect_end(elements);
+  count_nonfinite_or_throw(cloud);
+  return cloud;
+}
 
 PointCloud read_ply(const std::filesystem::path& path) {
   const std::string text = read_whole_file(path);
   try {
-    bool binary = false;
-    size_t pos = 0;
-    const std::vector<PlyElement> elements = parse_header(text, binary, pos);
-    size_t vi = 0;
-    while (vi < elements.size() && elements[vi].name != "vertex") ++vi;
-    if (vi == elements.size()) throw std::invalid_argument("PLY file has no 'vertex' element");
-    const PlyElement& vertex = elements[vi];
-    std::array<int, 3> axis{-1, -1, -1};
-    for (size_t i = 0; i < vertex.props.size(); ++i) {
-      for (int a = 0; a < 3; ++a) {
-        if (vertex.props[i].name == std::string(1, char('x' + a))) {
-          if (vertex.props[i].is_list) throw std::invalid_argument("vertex property x/y/z is a list");
-          axis[a] = static_cast<int>(i);
-        }
-      }
-    }
-    for (int a = 0; a < 3; ++a) {
-      if (axis[a] < 0) throw std::invalid_argument(fmt::format("vertex element has no '{}' property", char('x' + a)));
-    }
-    if (vertex.count == 0) throw std::invalid_argument("point cloud is empty (0 vertices)");
-
-    PointCloud cloud;
-    cloud.points.reserve(static_cast<size_t>(std::min<int64_t>(vertex.count, 1 << 26)));
-    std::array<double, 3> xyz{};
-    if (binary) {
-      const std::string_view data(text);
-      for (size_t e = 0; e < vi; ++e) {
-        for (int64_t k = 0; k < elements[e].count; ++k) pos = skip_binary_instance(data, pos, elements[e], k);
-      }
-      for (int64_t k = 0; k < vertex.count; ++k) {
-        size_t at = pos;
-        for (size_t i = 0; i < vertex.props.size(); ++i) {
-          const PlyProperty& p = vertex.props[i];
-          if (p.is_list) {
-            at = skip_binary_instance(data, at, PlyElement{"vertex", vertex.count, {p}}, k);
-            continue;
-          }
-          if (at + scalar_size(p.type) > data.size()) {
-            throw std::invalid_argument(fmt::format("truncated data: {} vertices declared, file ends in vertex {}", vertex.count, k));
-          }
-          for (int a = 0; a < 3; ++a) {
-            if (axis[a] == int(i)) xyz[a] = decode_scalar(data.data() + at, p.type);
-          }
-          at += scalar_size(p.type);
-        }
-        pos = at;
-        cloud.points.emplace_back(float(xyz[0]), float(xyz[1]), float(xyz[2]));
-      }
-    } else {
-      TokenReader tokens(text, pos);
-      auto need = [&](const std::string& what, int64_t k, int64_t n) {
-        auto v = tokens.next();
-        if (!v) throw std::invalid_argument(
-              fmt::format("truncated data: {} '{}' elements declared, file ends in {} {}", n, what, what, k));
-        return *v;
-      };
-      for (size_t e = 0; e < vi; ++e) {
-        for (int64_t k = 0; k < elements[e].count; ++k) {
-          for (const PlyProperty& p : elements[e].props) {
-            const double n = p.is_list ? need(elements[e].name, k, elements[e].count) : 1.0;
-            for (int64_t j = 0; j < int64_t(n); ++j) need(elements[e].name, k, elements[e].count);
-          }
-        }
-      }
-      for (int64_t k = 0; k < vertex.count; ++k) {
-        for (size_t i = 0; i < vertex.props.size(); ++i) {
-          const PlyProperty& p = vertex.props[i];
-          if (p.is_list) {
-            const double n = need("vertex", k, vertex.count);
-            for (int64_t j = 0; j < int64_t(n); ++j) need("vertex", k, vertex.count);
-            continue;
-          }
-          const double v = need("vertex", k, vertex.count);
-          for (int a = 0; a < 3; ++a) {
-            if (axis[a] == int(i)) xyz[a] = v;
-          }
-        }
-        cloud.points.emplace_back(float(xyz[0]), float(xyz[1]), float(xyz[2]));
-      }
-    }
-    count_nonfinite_or_throw(cloud);
-    return cloud;
+    return parse_ply(text);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(fmt::format("{}: {}", path.string(), e.what()));
   }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iosfwd>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace coexplore {
@@ -28,13 +29,19 @@ enum class PcdFormat { kAscii, kBinary };
 
 /// Reads the x, y, z properties of the `vertex` element of a PLY file (any numeric
 /// type; other properties and elements are skipped). Throws std::runtime_error
-/// naming the file and the problem for a missing file, a bad header, truncated
-/// data, or a cloud without any finite point.
+/// naming the file and the problem for a missing file, a bad header, a count
+/// larger than the file can hold, truncated or trailing data, or a cloud
+/// without any finite point.
 PointCloud read_ply(const std::filesystem::path& path);
 
 /// Reads the x, y, z fields of a PCD file (DATA ascii or binary, any SIZE/TYPE/
 /// COUNT layout; other fields skipped). Errors as read_ply.
 PointCloud read_pcd(const std::filesystem::path& path);
+
+/// read_ply and read_pcd on a file's bytes in memory: the same checks, errors
+/// as std::invalid_argument without a file name.
+PointCloud parse_ply(std::string_view bytes);
+PointCloud parse_pcd(std::string_view bytes);
 
 /// Dispatches on the extension (.ply or .pcd, case-insensitive).
 PointCloud read_point_cloud(const std::filesystem::path& path);

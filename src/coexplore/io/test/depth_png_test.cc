@@ -44,5 +44,45 @@ TEST(DepthPng, Errors) {
   EXPECT_THROW(encode_depth_png(3, 3, v), std::invalid_argument);
 }
 
+// A PNG whose IHDR says w x h at the given bit depth and colour type, followed
+// by the image data of a real 1 x 1 picture (so only the header lies).
+std::string png_claiming(uint32_t w, uint32_t h, int bit_depth = 16, int colour_type = 0) {
+  std::string png = encode_depth_png(1, 1, std::vector<uint16_t>{7});
+  for (int k = 0; k < 4; ++k) {
+    png[16 + k] = static_cast<char>(w >> (24 - 8 * k));
+    png[20 + k] = static_cast<char>(h >> (24 - 8 * k));
+  }
+  png[24] = static_cast<char>(bit_depth);
+  png[25] = static_cast<char>(colour_type);
+  return png;
+}
+
+TEST(DepthPng, HeadersThatLieAreNamedBeforeDecoding) {
+  EXPECT_EQ(decode_depth_png(png_claiming(1, 1), 1.0).at(0, 0), 7.f);  // the unaltered picture
+  expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(100000, 100000), 1.0); },
+                                      "PNG header says 100000 x 100000 pixels (20.0 GB of 16-bit samples), more than "
+                                      "its 71 bytes can hold");
+  expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(0, 0), 1.0); },
+                                      "PNG header says 0 x 0 pixels: no image");
+  expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(5, 0), 1.0); }, "5 x 0 pixels: no image");
+  expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(1u << 25, 1), 1.0); },
+                                      "more than 16777216 on a side");
+  expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(1, 1, 8), 1.0); }, "this one is 8-bit");
+  expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(1, 1, 16, 2), 1.0); }, "this one has 3");
+  expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(1, 1, 16, 3), 1.0); }, "colour type is 3");
+  std::string no_ihdr = png_claiming(1, 1);
+  no_ihdr[12] = 'X';
+  expect_error<std::invalid_argument>([&] { decode_depth_png(no_ihdr, 1.0); }, "no 13-byte IHDR chunk first");
+  expect_error<std::invalid_argument>([&] { decode_depth_png(no_ihdr.substr(0, 20), 1.0); }, "IHDR");
+  // A header within the bound but data that does not hold it is the decoder's error.
+  expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(100, 100), 1.0); }, "cannot decode PNG");
+}
+
+TEST(DepthPng, TheFileIsNamed) {
+  TempDir dir;
+  testing::write_text(dir / "big.png", png_claiming(100000, 100000));
+  expect_error<std::runtime_error>([&] { read_depth_png(dir / "big.png", 0.001); }, "big.png: PNG header says 100000");
+}
+
 }  // namespace
 }  // namespace coexplore

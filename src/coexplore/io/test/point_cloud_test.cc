@@ -98,6 +98,67 @@ TEST(Ply, Errors) {
   expect_error<std::runtime_error>([&] { read_ply(dir / "tb.ply"); }, "truncated");
 }
 
+const std::string kPlyXyz = "property float x\nproperty float y\nproperty float z\n";
+
+// Hostile headers: every count is bounded by the bytes the file holds, before
+// the reader loops or allocates (a hang, a crash or an allocation of exabytes otherwise).
+TEST(Ply, CountsBeyondTheFileFailFast) {
+  std::string one_point;
+  put<float>(one_point, 1.f); put<float>(one_point, 2.f); put<float>(one_point, 3.f);
+  // 1e18 instances of an element with a property: more than the file can hold.
+  expect_error<std::invalid_argument>([&] {
+    parse_ply("ply\nformat binary_little_endian 1.0\nelement junk 1000000000000000000\nproperty uchar a\n"
+              "element vertex 1\n" + kPlyXyz + "end_header\n" + one_point);
+  }, "truncated data: element 'junk': 1000000000000000000 items of 1 bytes need more than the 12 bytes left");
+  expect_error<std::invalid_argument>([&] {
+    parse_ply("ply\nformat ascii 1.0\nelement vertex 1000000000000000000\n" + kPlyXyz + "end_header\n1 2 3\n");
+  }, "need more than the 3 numbers left");
+  // Without properties an element takes no bytes at all, however many it declares.
+  const PointCloud c = parse_ply("ply\nformat binary_little_endian 1.0\nelement junk 1000000000000000000\n"
+                                 "element vertex 1\n" + kPlyXyz + "end_header\n" + one_point);
+  expect_same(c.points, {{1.f, 2.f, 3.f}});
+  // A uint64 list length of 2^63 (whose byte count wraps to 0 in 64 bits).
+  std::string list = one_point;
+  put<uint64_t>(list, uint64_t{1} << 63);
+  expect_error<std::invalid_argument>([&] {
+    parse_ply("ply\nformat binary_little_endian 1.0\nelement vertex 1\n" + kPlyXyz +
+              "property list uint64 float junk\nend_header\n" + list);
+  }, "truncated data: 1 'vertex' elements declared, file ends in vertex 0");
+  for (const char* n : {"9223372036854775808", "-1", "2.5", "nan"}) {
+    expect_error<std::invalid_argument>([&] {
+      parse_ply("ply\nformat ascii 1.0\nelement vertex 1\n" + kPlyXyz +
+                "property list uint64 float junk\nend_header\n1 2 3 " + n + " 7\n");
+    }, "vertex");
+  }
+}
+
+TEST(Ply, TrailingDataIsRejected) {
+  std::string body;
+  for (int k = 0; k < 3; ++k) { put<float>(body, 1.f); put<float>(body, 2.f); put<float>(body, 3.f); }
+  const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 2\n" + kPlyXyz + "end_header\n";
+  expect_error<std::invalid_argument>([&] { parse_ply(head + body); },
+                                      "trailing data after the declared elements (2 'vertex'): 12 bytes left");
+  EXPECT_EQ(parse_ply(head + body.substr(0, 24)).points.size(), 2u);
+  const std::string ascii = "ply\nformat ascii 1.0\nelement vertex 1\n" + kPlyXyz + "end_header\n";
+  expect_error<std::invalid_argument>([&] { parse_ply(ascii + "1 2 3\n4 5 6\n"); }, "trailing data");
+  EXPECT_EQ(parse_ply(ascii + "1 2 3\n\n  \n").points.size(), 1u);  // whitespace is not data
+  // A face element after the vertices is read (and its end checked), not ignored.
+  expect_error<std::invalid_argument>([&] {
+    parse_ply("ply\nformat ascii 1.0\nelement vertex 1\n" + kPlyXyz +
+              "element face 1\nproperty list uchar int vertex_indices\nend_header\n1 2 3\n3 0 0\n");
+  }, "truncated data: 1 'face' elements declared, file ends in face 0");
+  expect_error<std::invalid_argument>([&] {
+    parse_ply("ply\nformat ascii 1.0\nelement vertex 1\n" + kPlyXyz + "element vertex 1\n" + kPlyXyz +
+              "end_header\n1 2 3\n1 2 3\n");
+  }, "two 'vertex' elements");
+}
+
+TEST(Ply, TheErrorNamesTheFile) {
+  TempDir dir;
+  write_text(dir / "t.ply", "ply\nformat ascii 1.0\nelement vertex 1\n" + kPlyXyz + "end_header\n1 2 3 4\n");
+  expect_error<std::runtime_error>([&] { read_ply(dir / "t.ply"); }, "t.ply: trailing data");
+}
+
 TEST(Pcd, RoundTripAsciiAndBinary) {
   TempDir dir;
   for (PcdFormat f : {PcdFormat::kAscii, PcdFormat::kBinary}) {
@@ -164,5 +225,60 @@ TEST(Pcd, Errors) {
   expect_error<std::runtime_error>([&] { read_point_cloud(dir / "c.xyz"); }, "unknown point cloud extension");
 }
 
+const std::string kPcdXyz = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+
+TEST(Pcd, CountsBeyondTheFileFailFast) {
+  const std::string twelve(12, '\0');
+  // 2^62 points of 12 bytes (whose byte count wraps to 2^63 * 6 in 64 bits).
+  expect_error<std::invalid_argument>([&] {
+    parse_pcd(kPcdXyz + "POINTS 4611686018427387904\nDATA binary\n" + twelve);
+  }, "truncated data: 4611686018427387904 points of 12 bytes need more than the 12 bytes left");
+  expect_error<std::invalid_argument>([&] {
+    parse_pcd(kPcdXyz + "WIDTH 1\nHEIGHT 1\nPOINTS 4611686018427387904\nDATA binary\n" + twelve);
+  }, "POINTS 4611686018427387904 differs from WIDTH 1 x HEIGHT 1 = 1");
+  expect_error<std::invalid_argument>([&] {
+    parse_pcd(kPcdXyz + "POINTS 1000000000000\nDATA ascii\n1 2 3\n");
+  }, "truncated data: POINTS: 1000000000000 items of 3 numbers need more than the 3 numbers left");
+  expect_error<std::invalid_argument>([&] {
+    parse_pcd("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 4611686018427387904\nPOINTS 1\nDATA binary\n" + twelve);
+  }, "field 'z' has COUNT 4611686018427387904, more than the 12 bytes of data");
+  expect_error<std::invalid_argument>([&] {
+    parse_pcd(kPcdXyz + "WIDTH 4611686018427387904\nHEIGHT 4\nDATA binary\n" + twelve);
+  }, "overflows");
+}
+
+TEST(Pcd, WidthTimesHeightMustBePoints) {
+  std::string body;
+  for (int k = 0; k < 4; ++k) { put<float>(body, 1.f); put<float>(body, 2.f); put<float>(body, float(k)); }
+  expect_error<std::invalid_argument>([&] { parse_pcd(kPcdXyz + "WIDTH 10\nHEIGHT 10\nPOINTS 4\nDATA binary\n" + body); },
+                                      "POINTS 4 differs from WIDTH 10 x HEIGHT 10 = 100");
+  EXPECT_EQ(parse_pcd(kPcdXyz + "WIDTH 2\nHEIGHT 2\nPOINTS 4\nDATA binary\n" + body).points.size(), 4u);
+  EXPECT_EQ(parse_pcd(kPcdXyz + "WIDTH 4\nPOINTS 4\nDATA binary\n" + body).points.size(), 4u);  // HEIGHT 1
+  EXPECT_EQ(parse_pcd(kPcdXyz + "POINTS 4\nDATA binary\n" + body).points.size(), 4u);
+  // More data than the points declared.
+  expect_error<std::invalid_argument>([&] { parse_pcd(kPcdXyz + "POINTS 3\nDATA binary\n" + body); },
+                                      "trailing data: 3 points of 12 bytes, but 48 bytes of data");
+  expect_error<std::invalid_argument>([&] { parse_pcd(kPcdXyz + "POINTS 1\nDATA ascii\n1 2 3\n4 5 6\n"); },
+                                      "trailing data after the 1 declared points");
+}
+
+TEST(Pcd, BinaryBytesAreNeverEchoed) {
+  std::string body;
+  for (int k = 0; k < 50; ++k) put<double>(body, 1e300 * k);
+  try {
+    parse_pcd(kPcdXyz + "WIDTH 1\nPOINTS 1\n" + body);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("PCD header has no DATA line"), std::string::npos) << m;
+    EXPECT_LT(m.size(), 80u) << m;
+    for (unsigned char c : m) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << m;
+  }
+  // An unknown keyword is quoted, cut short.
+  expect_error<std::invalid_argument>([&] { parse_pcd(kPcdXyz + "BOGUS" + std::string(100, 'a') + " 1\n"); },
+                                      "line 6: unknown PCD header keyword 'BOGUS" + std::string(35, 'a') + "...'");
+}
+
 }  // namespace
 }  // namespace coexplore
+
