@@ -4,4 +4,5 @@
 coexplore_layer(base
   SOURCES simd.cc config_file.cc atomic_file.cc parse_util.cc
   DEPS Eigen3::Eigen yaml-cpp fmt::fmt)
-coexplore_layer_tests(base SOURCES test/simd_test.cc test/atomic_file_test.cc test/config_file_test.cc)
+coexplore_layer_tests(base SOURCES test/simd_test.cc test/atomic_file_test.cc test/config_file_test.cc
+                            test/parse_util_test.cc)

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -44,7 +45,16 @@ class AtomicFileSet {
   std::vector<Staged> staged_;
 };
 
-/// A fresh temporary name beside `path` (hidden, unique within the process).
+/// A fresh temporary name beside `path`: ".NAME.tmp-PID-N", hidden, unique
+/// within the process.
 std::filesystem::path temporary_path_for(const std::filesystem::path& path);
+
+/// Whether a file name has the form temporary_path_for gives.
+bool is_temporary_name(const std::string& filename);
+
+/// Removes the temporaries in `dir` (not its subfolders) whose writing process
+/// no longer runs: what a process killed while writing left behind. Returns
+/// how many it removed; a missing folder has none.
+int remove_stale_temporaries(const std::filesystem::path& dir);
 
 }  // namespace coexplore

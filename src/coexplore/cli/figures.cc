@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -36,9 +38,13 @@ void run_python_script(const std::string& python, const fs::path& script, const 
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(fmt::format("{}: cannot start {} (fork failed)", script.string(), python));
   if (pid == 0) {
+    // Dies with the command: a killed study leaves no Python running. (If the
+    // parent died before prctl, the child has been re-parented already.)
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(127);
     execvp(argv[0], argv.data());  // a bare interpreter name is looked up on PATH
     _exit(127);
   }
@@ -46,9 +52,13 @@ void run_python_script(const std::string& python, const fs::path& script, const 
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) throw std::runtime_error(fmt::format("{}: waitpid failed", script.string()));
   }
+  if (WIFSIGNALED(status)) {
+    throw std::runtime_error(fmt::format("{}: {} was killed by signal {}", script.string(), python, WTERMSIG(status)));
+  }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error(fmt::format("{}: {} exited with status {}", script.string(), python,
-                                         WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+    throw std::runtime_error(fmt::format("{}: {} exited with status {}{}", script.string(), python,
+                                         WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+                                         WEXITSTATUS(status) == 127 ? " (cannot run the interpreter)" : ""));
   }
 }
 
@@ -61,7 +71,8 @@ void draw_study_figures(const fs::path& dir) {
   try {
     run_python_script(kPython, *script, {dir.string()});
   } catch (const std::exception& e) {
-    spdlog::warn("study: drawing the figures failed: {}", e.what());
+    throw std::runtime_error(fmt::format("drawing the figures of {} failed (the report and tables are written): {}",
+                                         dir.string(), e.what()));
   }
 }
 

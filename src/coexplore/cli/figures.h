@@ -15,13 +15,15 @@ namespace coexplore::cli {
 std::optional<std::filesystem::path> find_python_script(const std::string& name);
 
 /// Runs `python script args...` without a shell (`python` is looked up on
-/// PATH unless it is a path) and waits for it. Throws
-/// std::runtime_error naming the script when it cannot start or fails.
+/// PATH unless it is a path) and waits for it; the child is killed if this
+/// process dies first. Throws std::runtime_error naming the script when it
+/// cannot start, fails or is killed.
 void run_python_script(const std::string& python, const std::filesystem::path& script,
                        const std::vector<std::string>& args);
 
-/// Draws a study folder's figures with python/study_figures.py; a missing
-/// script or interpreter, or a failure, is a warning (the report stands alone).
+/// Draws a study folder's figures with python/study_figures.py. A missing
+/// script or interpreter is a warning (an install without Python: the report
+/// stands alone); a script that fails throws std::runtime_error.
 void draw_study_figures(const std::filesystem::path& dir);
 
 }  // namespace coexplore::cli

@@ -2,11 +2,34 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "coexplore/cli/commands.h"
 
+namespace {
+
+// The error contract: every failure is one line "coexplore: error: ..." and exit 1.
+int fail(std::string message) {
+  for (char& c : message)
+    if (c == '\n' || c == '\r') c = ' ';
+  std::fprintf(stderr, "coexplore: error: %s\n", message.c_str());
+  return 1;
+}
+
+// "coexplore study merge": the deepest subcommand the command line reached, for "see ... --help".
+std::string command_path(const CLI::App& app) {
+  std::string path = app.get_name();
+  for (const CLI::App* a = &app; !a->get_subcommands().empty();) {
+    a = a->get_subcommands().front();
+    path += " " + a->get_name();
+  }
+  return path;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"coexplore: collaborative human-robot exploration via implicit coordination"};
+  CLI::App app{"coexplore: collaborative human-robot exploration via implicit coordination", "coexplore"};
   app.require_subcommand(1);
   coexplore::cli::register_map_command(app);
   coexplore::cli::register_heatmap_command(app);
@@ -15,12 +38,12 @@ int main(int argc, char** argv) {
   coexplore::cli::register_world_command(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help: the help text on stdout, exit 0
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return fail(std::string(e.what()) + " (see " + command_path(app) + " --help)");
   } catch (const std::exception& e) {
-    // Every failure ends as one line naming the problem.
-    std::fprintf(stderr, "coexplore: error: %s\n", e.what());
-    return 1;
+    return fail(e.what());
   }
   return 0;
 }

@@ -7,6 +7,7 @@
 
 #include "coexplore/cli/commands.h"
 #include "coexplore/cli/figures.h"
+#include "coexplore/cli/validators.h"
 #include "coexplore/experiments/study.h"
 
 namespace coexplore::cli {
@@ -22,7 +23,7 @@ void register_study_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("study", "Run environments x objectives x seeds (resumable, shardable)");
   sub->add_option("--config", opt->config, "Study config YAML (default: the paper's study, configs/paper_sim.yaml)");
   sub->add_option("--out", opt->out, "Study folder (created; an interrupted study resumes)");
-  sub->add_option("--jobs", opt->jobs, "Trials run in parallel (default: one per core)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--jobs", opt->jobs, "Trials run in parallel (default: one per core)")->check(whole_number());
   sub->add_option("--shard", opt->shard, "Run only shard K of N (K/N), e.g. a Slurm array task");
   CLI::App* merge = sub->add_subcommand("merge", "Merge the folders of a sharded study into one");
   merge->add_option("dirs", opt->merge_dirs, "Shard folders")->required();

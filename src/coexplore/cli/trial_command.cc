@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "coexplore/cli/commands.h"
+#include "coexplore/cli/validators.h"
 #include "coexplore/base/atomic_file.h"
 #include "coexplore/objective/params.h"
 #include "coexplore/experiments/study_config.h"
@@ -22,15 +23,17 @@ void register_trial_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("trial", "Run one simulated trial (robot start and noise from the seed)");
   sub->add_option("--env", opt->env, "Environment: a built-in name or a world YAML")->required();
   sub->add_option("--objective", opt->objective, "csqmi, roi_csqmi or oavi")->required();
-  sub->add_option("--seed", opt->seed, "Seed of the robot's start position and sensor noise");
-  sub->add_option("--duration", opt->duration, "Simulated seconds (default: the config's, 600)");
+  sub->add_option("--seed", opt->seed, "Seed of the robot's start position and sensor noise")->check(whole_number());
+  CLI::Option* duration =
+      sub->add_option("--duration", opt->duration, "Simulated seconds (default: the config's, 600)")
+          ->check(positive_number());
   sub->add_option("--config", opt->config, "Study config YAML (trial, robot, human, objective, planning)");
   sub->add_option("--out", opt->out, "Output folder")->required();
-  sub->callback([opt] {
+  sub->callback([opt, duration] {
     check_objective_name(opt->objective);
     StudyConfig cfg = load_study_config_or_default(
         opt->config.empty() ? std::nullopt : std::optional<std::filesystem::path>(opt->config));
-    if (opt->duration != 0) cfg.trial.duration_s = opt->duration;
+    if (duration->count() > 0) cfg.trial.duration_s = opt->duration;
     const World world = load_world(opt->env);
     spdlog::info("trial: {} / {} / seed {} for {} s", world.name, opt->objective, opt->seed, cfg.trial.duration_s);
     TrialOutcome o = run_trial(world, opt->objective, opt->seed, cfg.trial);

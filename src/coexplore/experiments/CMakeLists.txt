@@ -7,4 +7,5 @@ coexplore_layer(experiments
   DEPS coexplore_engine coexplore_sim coexplore_planning coexplore_objective coexplore_io TBB::tbb spdlog::spdlog)
 coexplore_layer_tests(experiments
   SOURCES test/study_runner_test.cc test/trial_test.cc test/study_config_test.cc test/heatmap2d_test.cc
-          test/example_test.cc test/committed_trials_test.cc test/trial_metrics_test.cc test/report_test.cc)
+          test/example_test.cc test/committed_trials_test.cc test/trial_metrics_test.cc test/report_test.cc
+          test/study_test.cc)

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <fstream>
 
+#include "coexplore/base/atomic_file.h"
 #include "coexplore/experiments/aggregate.h"
 #include "coexplore/experiments/report.h"
 #include "coexplore/experiments/trial.h"
@@ -29,11 +30,17 @@ nlohmann::json read_study_record(const fs::path& dir) {
 }
 
 StudyRunReport run_study(const StudyConfig& config, const fs::path& dir, const StudyRunOptions& options) {
+  // Everything is checked before anything is written: the plan, every world.
   config.plan.validate();
-  const std::string fp = claim_study_dir(dir, config.resolved);
-  // Worlds are built once and shared read-only by the trials.
+  // Worlds are built once and shared read-only by the trials, each named by
+  // its key, which the trials' summaries then carry.
   std::map<std::string, World> worlds;
-  for (const auto& env : config.plan.environments) worlds.emplace(env, load_world(env));
+  for (const auto& env : config.plan.environments) {
+    World w = load_world(config.world_source(env));
+    w.name = env;
+    worlds.emplace(env, std::move(w));
+  }
+  const std::string fp = claim_study_dir(dir, config.resolved);
   const StudyRunReport report = run_study_trials(
       dir, config.plan, fp, options, [&](const TrialKey& key, const fs::path& tdir) {
         TrialOutcome o = run_trial(worlds.at(key.env), key.objective, key.seed, config.trial);
@@ -72,12 +79,14 @@ void merge_studies(const std::vector<fs::path>& dirs, const fs::path& out) {
       const fs::path dst = out / "trials" / key.relative_dir();
       if (read_finished_trial(dst)) continue;  // already merged
       fs::create_directories(dst);
-      // summary.json last, so an interrupted merge never shows a half-copied trial.
+      // summary.json last, so an interrupted merge never shows a half-copied
+      // trial; a killed writer's temporaries are not the trial's.
       for (const auto& f : fs::directory_iterator(src)) {
-        if (f.path().filename() != "summary.json")
-          fs::copy_file(f.path(), dst / f.path().filename(), fs::copy_options::overwrite_existing);
+        const std::string name = f.path().filename().string();
+        if (name != "summary.json" && f.is_regular_file() && !is_temporary_name(name))
+          fs::copy_file(f.path(), dst / name, fs::copy_options::overwrite_existing);
       }
-      const fs::path tmp = dst / ".summary.json.merge";
+      const fs::path tmp = temporary_path_for(dst / "summary.json");
       fs::copy_file(src / "summary.json", tmp, fs::copy_options::overwrite_existing);
       fs::rename(tmp, dst / "summary.json");
       ++copied;

@@ -1,8 +1,11 @@
 #include "coexplore/experiments/study_config.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "coexplore/base/config_file.h"
+#include "coexplore/base/parse_util.h"
+#include "coexplore/experiments/study_runner.h"
 #include "coexplore/planning/planning_yaml.h"
 #include "coexplore/sim/world.h"
 
@@ -12,11 +15,52 @@ namespace {
 nlohmann::json resolved_json(const StudyConfig& c, const std::string& yaml_text) {
   // The plan, the config document as written (canonical YAML dump) and the
   // planner as resolved (so a changed default is a different study): two
-  // configs that read the same give the same fingerprint.
+  // configs that read the same give the same fingerprint. A world YAML counts
+  // by its content and its mesh's, not by where it lies.
   nlohmann::json j = to_json(c.plan);
   j["config"] = yaml_text;
   j["planner"] = planner_config_to_yaml(c.trial.planner);
+  for (const auto& [key, file] : c.world_files) {
+    const ConfigFile world(file);
+    std::string content = io_detail::read_whole_file(file);
+    const ConfigSection root = world.top_level();
+    if (root.has("mesh")) {
+      const std::filesystem::path mesh = world.folder() / root.get<std::string>("mesh", "");
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(mesh, ec)) content += io_detail::read_whole_file(mesh);
+    }
+    j["worlds"][key] = fingerprint_of(content);
+  }
   return j;
+}
+
+// The key of each `environments` entry: a built-in name as is, a world YAML
+// (relative to the config's folder) by its world's name.
+void resolve_environments(const ConfigSection& study, const std::filesystem::path& folder, StudyConfig& c) {
+  const ConfigSection envs = study.child("environments");
+  std::map<std::string, std::string> entry_of;  // key -> the entry that named it
+  for (std::string& env : c.plan.environments) {
+    const std::string entry = env;
+    if (!is_builtin_world_name(entry)) {
+      const std::filesystem::path file = std::filesystem::absolute(folder / entry).lexically_normal();
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(file, ec)) {
+        envs.fail(fmt::format("'{}' is neither a built-in environment ({}) nor a world YAML ({} does not exist)",
+                              entry, fmt::join(builtin_world_names(), ", "), file.string()));
+      }
+      env = envs.checked([&] { return world_name_of(ConfigFile(file)); });
+      if (env.empty() || env == "." || env == ".." || env.find('/') != std::string::npos) {
+        envs.fail(fmt::format("world '{}' of {} is not a folder name; set its 'name'", env, entry));
+      }
+      if (is_builtin_world_name(env)) {
+        envs.fail(fmt::format("world '{}' of {} has a built-in environment's name; set another 'name'", env, entry));
+      }
+      c.world_files[env] = file;
+    }
+    if (const auto [it, fresh] = entry_of.emplace(env, entry); !fresh) {
+      envs.fail(fmt::format("'{}' and '{}' are both the environment '{}'", it->second, entry, env));
+    }
+  }
 }
 
 }  // namespace
@@ -52,6 +96,7 @@ StudyConfig load_study_config(const std::filesystem::path& path) {
   c.plan.seeds = study.get("seeds", c.plan.seeds);
   c.plan.first_seed = study.get("first_seed", c.plan.first_seed);
   c.plan.duration_s = study.get("duration_s", c.plan.duration_s);
+  resolve_environments(study, file.folder(), c);
   study.checked([&] { c.plan.validate(); });
   study.child("objectives").checked([&] {
     for (const auto& o : c.plan.objectives) check_objective_name(o);
@@ -81,6 +126,11 @@ StudyConfig load_study_config(const std::filesystem::path& path) {
   file.top_level().checked([&] { c.trial.validate(); });
   c.resolved = resolved_json(c, YAML::Dump(file.root()));
   return c;
+}
+
+std::string StudyConfig::world_source(const std::string& key) const {
+  const auto it = world_files.find(key);
+  return it == world_files.end() ? key : it->second.string();
 }
 
 StudyConfig load_study_config_or_default(const std::optional<std::filesystem::path>& path) {

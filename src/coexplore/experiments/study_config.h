@@ -5,6 +5,7 @@
 //   preset: paper_sim            # or paper_hw: the Table I base settings
 //   study:
 //     environments: [single_wall, two_walls, multiple_obstacles, cave]
+//                                # or world YAMLs (sim/world.h), relative to this file
 //     objectives: [csqmi, roi_csqmi, oavi]
 //     seeds: 30                  # seeds first_seed .. first_seed + seeds - 1
 //     first_seed: 0
@@ -22,6 +23,7 @@
 //   planning: {...}              # planning/planning_yaml.h
 
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -31,16 +33,27 @@
 namespace coexplore {
 
 struct StudyConfig {
+  /// The trials; plan.environments holds each world's key: a built-in's name,
+  /// or the name a world YAML gives (its file's stem by default). Trial
+  /// folders, summaries and the report all go by the key.
   StudyPlan plan;
   TrialConfig trial;
-  /// The plan, the config text and the resolved planner settings as JSON:
-  /// what a study folder's fingerprint covers.
+  /// The world YAML (absolute path) of each key that is not a built-in world.
+  std::map<std::string, std::filesystem::path> world_files;
+  /// The plan, the config text, the resolved planner settings and a
+  /// fingerprint of each world YAML with its mesh, as JSON: what a study
+  /// folder's fingerprint covers.
   nlohmann::json resolved;
+
+  /// What load_world takes for the world of `key`.
+  std::string world_source(const std::string& key) const;
 };
 
 /// The built-in defaults (paper_sim) with every environment and objective, 30 seeds.
 StudyConfig default_study_config();
 /// Reads a study config (strict keys; errors name the file, section and key).
+/// A world YAML in `environments` must exist, and its key must be a folder name
+/// that no other environment or built-in world has.
 StudyConfig load_study_config(const std::filesystem::path& path);
 /// Reads `path` if given, otherwise the defaults.
 StudyConfig load_study_config_or_default(const std::optional<std::filesystem::path>& path);

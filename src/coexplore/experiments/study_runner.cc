@@ -73,6 +73,10 @@ StudyRunReport run_study_trials(const fs::path& dir, const StudyPlan& plan, cons
       pending.push_back(all[i]);
     }
   }
+  // What a killed run was writing is stale: its trials run again from scratch.
+  int stale = remove_stale_temporaries(dir);
+  for (const TrialKey& key : pending) stale += remove_stale_temporaries(dir / "trials" / key.relative_dir());
+  if (stale > 0 && options.progress) spdlog::info("study: removed {} temporaries a killed run left", stale);
   if (options.progress) {
     spdlog::info("study: {} trials in this slice, {} already finished, {} to run", report.in_slice,
                  report.already_done, pending.size());

@@ -17,6 +17,7 @@ GridGeometry::GridGeometry(const Eigen::Vector3d& min, const Eigen::Vector3d& ma
   if (!min.allFinite() || !max.allFinite()) {
     throw std::invalid_argument("grid box has a non-finite corner");
   }
+  double cells[3];
   for (int a = 0; a < 3; ++a) {
     if (!(min[a] < max[a])) {
       throw std::invalid_argument(fmt::format(
@@ -24,15 +25,17 @@ GridGeometry::GridGeometry(const Eigen::Vector3d& min, const Eigen::Vector3d& ma
           max[a], "xyz"[a]));
     }
     // Tolerate a box that is a whole number of cells up to rounding error.
-    const double n = std::ceil((max[a] - min[a]) / resolution - 1e-9);
-    if (n > std::numeric_limits<int>::max() / 4) {
-      throw std::invalid_argument(fmt::format("grid has too many cells along {}", "xyz"[a]));
-    }
-    dims_[a] = static_cast<int>(std::max(1.0, n));
+    cells[a] = std::max(1.0, std::ceil((max[a] - min[a]) / resolution - 1e-9));
   }
-  if (num_cells() > (int64_t{1} << 31)) {
-    throw std::invalid_argument(fmt::format("grid has {} cells, more than 2^31", num_cells()));
+  // Counted in floating point, where nothing wraps: the per-axis counts may not
+  // even fit an int, and below the limit the product is exact.
+  const double total = cells[0] * cells[1] * cells[2];
+  if (!(total <= double(kMaxGridCells))) {
+    throw std::invalid_argument(fmt::format(
+        "grid of {:.0f} x {:.0f} x {:.0f} cells of {} m has {:.4g} cells ({:.4g} GB), more than the limit of 2^31",
+        cells[0], cells[1], cells[2], resolution, total, total * kMapBytesPerCell / 1e9));
   }
+  for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(cells[a]);
 }
 
 GridGeometry GridGeometry::Planar(const Eigen::Vector2d& min_xy, const Eigen::Vector2d& max_xy,

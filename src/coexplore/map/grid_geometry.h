@@ -12,6 +12,12 @@ namespace coexplore {
 /// Integer cell coordinates (ix, iy, iz), each in [0, dims).
 using CellIndex = Eigen::Vector3i;
 
+/// The most cells a grid may have (cell indices are int, linear indices int64).
+inline constexpr int64_t kMaxGridCells = int64_t{1} << 31;
+/// Bytes a map holds per cell (OccupancyGrid: float log-odds, uint8 flags,
+/// float distance), for telling a user what a too-large grid would need.
+inline constexpr int kMapBytesPerCell = 9;
+
 /// A box of cubic cells of edge `resolution`. A grid whose box is exactly one
 /// cell thick in z is a 2D grid (one layer); everything else is the same code.
 class GridGeometry {

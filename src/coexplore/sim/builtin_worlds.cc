@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -145,15 +146,14 @@ World make_builtin_world(const std::string& name) {
   else if (name == "cave") w = make_cave_world(1);
   else if (name == "arena") w = arena();
   else if (name.rfind("cave:", 0) == 0) {
+    // Digits only: std::stoull would take "-1" as 2^64 - 1.
     const std::string s = name.substr(5);
-    size_t used = 0;
     uint64_t seed = 0;
-    try {
-      seed = std::stoull(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), seed);
+    if (s.empty() || ec != std::errc() || end != s.data() + s.size()) {
+      throw std::invalid_argument(
+          fmt::format("bad cave seed in '{}' (expected a whole number from 0 to 18446744073709551615)", name));
     }
-    if (s.empty() || used != s.size()) throw std::invalid_argument(fmt::format("bad cave seed in '{}'", name));
     w = make_cave_world(seed);
   } else {
     throw std::invalid_argument(fmt::format("unknown environment '{}' (built-in: {})", name,

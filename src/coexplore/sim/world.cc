@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "coexplore/base/config_file.h"
+#include "coexplore/map/grid_geometry.h"
 #include "coexplore/sensor/frames.h"
 #include "coexplore/sim/mesh_io.h"
 #include "coexplore/sim/ray_scene.h"
@@ -82,14 +83,15 @@ Eigen::Vector3d sample_robot_start(const World& world, const RayScene& scene, do
                                        world.name, radius, max_tries));
 }
 
-World load_world_yaml(const std::string& path) {
+World load_world_yaml(const std::string& path) { return parse_world_config(ConfigFile(path)); }
+
+World parse_world_config(const ConfigFile& file) {
   namespace fs = std::filesystem;
-  const ConfigFile file(path);
   const ConfigSection root = file.top_level();
   root.check_keys({"name", "description", "mesh", "mesh_scale", "box", "resolution", "human", "human_range",
                    "human_fov_fraction"});
   World w;
-  w.name = root.get("name", fs::path(path).stem().string());
+  w.name = world_name_of(file);
   w.description = root.get("description", w.description);
   const double scale = root.positive("mesh_scale", 1.0);
   const fs::path mesh_path = file.folder() / root.required<std::string>("mesh");
@@ -103,6 +105,12 @@ World load_world_yaml(const std::string& path) {
   }
   w.box = Eigen::AlignedBox3d(lo, hi);
   w.resolution = root.positive("resolution", w.resolution);
+  // The trial's map: checked here, before reading a possibly large mesh.
+  try {
+    GridGeometry(lo, hi, w.resolution);
+  } catch (const std::invalid_argument& e) {
+    root.fail(root.has("resolution") ? "resolution" : "box", e.what());
+  }
   w.human_range = root.positive("human_range", w.human_range);
   w.human_fov_fraction = root.get("human_fov_fraction", w.human_fov_fraction);
   if (!(w.human_fov_fraction > 0 && w.human_fov_fraction <= 1)) {
@@ -129,16 +137,27 @@ World load_world_yaml(const std::string& path) {
   }
   w.start_height = pos.z();
   w.robot_start_box = robot_start_box_around(pos, w.box);
-  w.mesh = load_mesh(mesh_path, scale);
+  try {
+    w.mesh = load_mesh(mesh_path, scale);
+  } catch (const std::exception& e) {
+    root.fail("mesh", e.what());
+  }
   root.checked([&] { w.validate(); });
   return w;
 }
 
+std::string world_name_of(const ConfigFile& file) {
+  return file.top_level().get("name", file.path().stem().string());
+}
+
+bool is_builtin_world_name(const std::string& name) {
+  const auto& names = builtin_world_names();
+  return std::find(names.begin(), names.end(), name) != names.end() || name.rfind("cave:", 0) == 0;
+}
+
 World load_world(const std::string& name_or_path) {
   const auto& names = builtin_world_names();
-  if (std::find(names.begin(), names.end(), name_or_path) != names.end() || name_or_path.rfind("cave:", 0) == 0) {
-    return make_builtin_world(name_or_path);
-  }
+  if (is_builtin_world_name(name_or_path)) return make_builtin_world(name_or_path);
   const std::filesystem::path p(name_or_path);
   const std::string ext = p.extension().string();
   if (ext == ".yaml" || ext == ".yml" || std::filesystem::exists(p)) return load_world_yaml(name_or_path);

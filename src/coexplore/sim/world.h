@@ -61,8 +61,21 @@ World make_cave_world(uint64_t seed);
 ///     human_range: 10                # optional
 ///     human_fov_fraction: 0.4        # optional
 ///
-/// Throws std::runtime_error / std::invalid_argument with a one-line message.
+/// Throws std::invalid_argument "FILE:LINE: key: problem" (a ConfigError), the
+/// mesh's own errors under the key `mesh`, a grid too large for memory under
+/// `resolution` (or `box`).
 World load_world_yaml(const std::string& path);
+
+class ConfigFile;
+/// load_world_yaml on a config already loaded (the mesh path is resolved
+/// against file.folder(); the name defaults to the file's stem).
+World parse_world_config(const ConfigFile& file);
+
+/// A world YAML's `name`, or the file's stem when it gives none.
+std::string world_name_of(const ConfigFile& file);
+
+/// Whether load_world takes `name` as a built-in world (a built-in name or cave:SEED).
+bool is_builtin_world_name(const std::string& name);
 
 /// A built-in name first, otherwise a YAML path. Unknown names -> std::invalid_argument.
 World load_world(const std::string& name_or_yaml_path);

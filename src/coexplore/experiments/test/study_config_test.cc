@@ -68,5 +68,49 @@ TEST(StudyConfigTest, TheFilesPresetIsThePlanningBase) {
   EXPECT_EQ(hw.trial.planner.primitives.num_forward(), 15u);
 }
 
+// World YAMLs in `environments`: resolved against the config's folder, keyed
+// by the world's name, each key unique and a folder name.
+TEST(StudyConfigTest, WorldYamlsAreKeyedByTheirWorldsName) {
+  const fs::path dir = fs::temp_directory_path() / "coexplore_cfg_worlds";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "sub");
+  auto write = [&](const fs::path& p, const std::string& text) { std::ofstream(dir / p) << text; };
+  write("sub/named.yaml", "name: hall\nmesh: x.obj\n");
+  write("sub/plain.yaml", "mesh: x.obj\n");
+  write("sub/cave.yaml", "name: cave\n");
+  write("sub/slash.yaml", "name: a/b\n");
+  write("sub/hall2.yaml", "name: hall\n");
+  write("ok.yaml", "study: {environments: [single_wall, sub/named.yaml, " + (dir / "sub/plain.yaml").string() + "]}\n");
+  const StudyConfig c = load_study_config(dir / "ok.yaml");
+  EXPECT_EQ(c.plan.environments, (std::vector<std::string>{"single_wall", "hall", "plain"}));
+  EXPECT_EQ(c.world_source("single_wall"), "single_wall");
+  EXPECT_EQ(c.world_source("hall"), (dir / "sub/named.yaml").string());
+  EXPECT_EQ(c.world_source("plain"), (dir / "sub/plain.yaml").string());
+  ASSERT_TRUE(c.resolved.contains("worlds"));
+  EXPECT_EQ(c.resolved["worlds"].size(), 2u);
+  // Only built-ins: the fingerprinted JSON is what it always was (no "worlds").
+  EXPECT_FALSE(load_study_config(write_config("builtin", "study: {environments: [cave]}\n")).resolved.contains("worlds"));
+  const std::string f = (dir / "bad.yaml").string();
+  auto message = [&](const std::string& envs) {
+    write("bad.yaml", "study:\n  environments: " + envs + "\n");
+    try {
+      load_study_config(dir / "bad.yaml");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("[sub/none.yaml]"), f + ":2: study.environments: 'sub/none.yaml' is neither a built-in environment "
+            "(single_wall, two_walls, multiple_obstacles, cave, arena) nor a world YAML (" +
+            (dir / "sub/none.yaml").string() + " does not exist)");
+  EXPECT_EQ(message("[sub/cave.yaml]"), f + ":2: study.environments: world 'cave' of sub/cave.yaml has a built-in "
+            "environment's name; set another 'name'");
+  EXPECT_EQ(message("[sub/slash.yaml]"),
+            f + ":2: study.environments: world 'a/b' of sub/slash.yaml is not a folder name; set its 'name'");
+  EXPECT_EQ(message("[sub/named.yaml, sub/hall2.yaml]"),
+            f + ":2: study.environments: 'sub/named.yaml' and 'sub/hall2.yaml' are both the environment 'hall'");
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace coexplore

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -90,6 +91,72 @@ TEST(StudyRunnerTest, ResumesWithoutRerunningFinishedTrials) {
   EXPECT_EQ(again.ran, 4u);
   EXPECT_EQ(calls.load(), 12);
   EXPECT_EQ(load_trials(dir, plan).size(), 12u);
+}
+
+// The unclean cases of a resume, one trial each: a summary of another study,
+// a corrupt summary, a series without a summary, and a killed writer's
+// temporaries. Each is run again; the finished trials are not.
+TEST(StudyRunnerTest, ResumeRerunsEveryTrialThatIsNotCleanlyFinished) {
+  const fs::path dir = fresh_dir("unclean");
+  const StudyPlan plan = small_plan();
+  const std::string fp = claim_study_dir(dir, kConfig);
+  StudyRunOptions opt;
+  opt.jobs = 2;
+  opt.progress = false;
+  std::atomic<int> calls{0};
+  auto trial = [&](const TrialKey& k, const fs::path& d) { return fake_trial(k, d, &calls); };
+  run_study_trials(dir, plan, fp, opt, trial);
+  ASSERT_EQ(calls.load(), 12);
+  const fs::path t = dir / "trials";
+  // a/csqmi/seed_000: finished by another study (same key, other fingerprint).
+  nlohmann::json other = nlohmann::json::parse(std::ifstream(t / "a/csqmi/seed_000/summary.json"));
+  other["fingerprint"] = "0123456789abcdef";
+  std::ofstream(t / "a/csqmi/seed_000/summary.json") << other.dump();
+  // a/oavi/seed_001: a corrupt summary.
+  std::ofstream(t / "a/oavi/seed_001/summary.json") << "{\"env\": \"a\", \"objec";
+  // b/csqmi/seed_002: killed after its series, before its summary.
+  fs::remove(t / "b/csqmi/seed_002/summary.json");
+  std::ofstream(t / "b/csqmi/seed_002/timeseries.csv") << "stale series";
+  // b/oavi/seed_000: killed while writing map.bt and the series.
+  fs::remove(t / "b/oavi/seed_000/summary.json");
+  const fs::path stale1 = t / "b/oavi/seed_000/.map.bt.tmp-999999999-3";
+  const fs::path stale2 = t / "b/oavi/seed_000/.timeseries.csv.tmp-999999999-4";
+  const fs::path stale3 = dir / ".trials.csv.tmp-999999999-5";
+  for (const fs::path& p : {stale1, stale2, stale3}) std::ofstream(p) << "half";
+
+  const auto again = run_study_trials(dir, plan, fp, opt, trial);
+  EXPECT_EQ(again.already_done, 8u);
+  EXPECT_EQ(again.ran, 4u);
+  EXPECT_EQ(calls.load(), 16);
+  for (const fs::path& p : {stale1, stale2, stale3}) EXPECT_FALSE(fs::exists(p)) << p;
+  for (const char* k : {"a/csqmi/seed_000", "a/oavi/seed_001", "b/csqmi/seed_002", "b/oavi/seed_000"}) {
+    const auto s = read_finished_trial(t / k);
+    ASSERT_TRUE(s) << k;
+    EXPECT_EQ(s->fingerprint, fp) << k;
+  }
+  EXPECT_EQ(read_timeseries_csv(t / "b/csqmi/seed_002/timeseries.csv").size(), 6u);
+  EXPECT_EQ(load_trials(dir, plan).size(), 12u);
+}
+
+// A shard that a SIGKILL left with temporaries in a finished trial's folder:
+// the merge copies the trial's files, not the temporaries.
+TEST(StudyRunnerTest, MergeSkipsTemporaries) {
+  const StudyPlan plan = small_plan();
+  StudyRunOptions opt;
+  opt.progress = false;
+  const fs::path shard = fresh_dir("tmpshard");
+  run_study_trials(shard, plan, claim_study_dir(shard, kConfig), opt,
+                   [](const TrialKey& k, const fs::path& d) { return fake_trial(k, d, nullptr); });
+  const fs::path tdir = shard / "trials/a/oavi/seed_001";
+  std::ofstream(tdir / ".map.bt.tmp-999999999-7") << "half";
+  std::ofstream(tdir / ".timeseries.csv.tmp-999999999-8") << "half";
+  const fs::path merged = fresh_dir("tmpmerged");
+  merge_studies({shard}, merged);
+  std::vector<std::string> names;
+  for (const auto& f : fs::directory_iterator(merged / "trials/a/oavi/seed_001")) names.push_back(f.path().filename());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"summary.json", "timeseries.csv"}));
+  EXPECT_EQ(load_trials(merged, plan).size(), 12u);
 }
 
 TEST(StudyRunnerTest, RefusesAFolderHoldingAnotherStudy) {

@@ -124,6 +124,30 @@ TEST(Config, StrictKeysAndBadValues) {
   fails(grid + "robot: {min_range: 6}\n", c + ":2: robot.min_range: must be in [0, max_range) = [0, 5), got 6");
 }
 
+// Grids too large for memory: the count is computed without wrapping and the
+// message gives the cells, the size in GB, the file and the key.
+TEST(Config, OversizedGridsSayHowLarge) {
+  TempDir dir;
+  const std::string c = (dir / "c.yaml").string();
+  auto fails = [&](const std::string& text, const std::string& needle) {
+    write_text(c, text);
+    expect_error<std::invalid_argument>([&] { load_map_config(c); }, needle);
+  };
+  fails("grid: {min: [0, 0, 0], max: [1000000, 1000000, 1000000], resolution: 0.01}\n",
+        c + ":1: grid: grid of 100000000 x 100000000 x 100000000 cells of 0.01 m has 1e+24 cells (9e+15 GB), "
+            "more than the limit of 2^31");
+  fails("grid: {min: [0, 0, 0], max: [2097152, 2097152, 2097152], resolution: 1}\n",
+        "2097152 x 2097152 x 2097152 cells of 1 m has 9.223e+18 cells (8.301e+10 GB)");
+  fails("grid: {min: [0, 0, 0], max: [4194304, 4194304, 4194304], resolution: 1}\n",
+        "has 7.379e+19 cells (6.641e+11 GB)");
+  fails("grid:\n  min: [0, 0, 0]\n  max: [1e300, 1, 1]\n  resolution: 1e-300\n", c + ":1: grid: grid of ");
+  // The limit itself is a valid grid (its geometry; not allocated here).
+  write_text(c, "grid: {min: [0, 0, 0], max: [2048, 1024, 1024], resolution: 1}\n");
+  EXPECT_EQ(load_map_config(c).grid.geometry().num_cells(), int64_t{1} << 31);
+  write_text(c, "grid: {min: [0, 0, 0], max: [2048, 1024, 1025], resolution: 1}\n");
+  EXPECT_THROW(load_map_config(c), std::invalid_argument);
+}
+
 TEST(Config, OtherLayersAddSections) {
   TempDir dir;
   write_text(dir / "c.yaml", std::string(kConfig) + "planning: {rate_hz: 1, primitives: 21}\n");

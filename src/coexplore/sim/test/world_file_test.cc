@@ -95,7 +95,9 @@ TEST_F(WorldFile, ErrorsNameTheProblem) {
   write_room_obj("room.obj");
   const std::string pose = "  position: [5, 2, 1.6]\n  yaw: 0\n";
   write("missing.yaml", yaml("nowhere.obj", pose));
-  EXPECT_NE(error_of<std::runtime_error>((dir_ / "missing.yaml").string()).find("nowhere.obj"), std::string::npos);
+  EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "missing.yaml").string()),
+            (dir_ / "missing.yaml").string() + ":1: mesh: mesh file '" + (dir_ / "nowhere.obj").string() +
+                "' does not exist");
   write("empty.obj", "v 0 0 0\nv 1 0 0\n");
   write("empty.yaml", yaml("empty.obj", pose));
   const std::string empty = error_of<std::exception>((dir_ / "empty.yaml").string());
@@ -124,12 +126,17 @@ TEST_F(WorldFile, ErrorsNameTheProblem) {
   write("list.yaml", "mesh: [a, b]\n");
   EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "list.yaml").string()),
             (dir_ / "list.yaml").string() + ":1: mesh: expected a string, got a list");
+  // A map box too large for memory, before the mesh is read.
+  write("huge.yaml", "mesh: room.obj\nbox: {min: [0, 0, 0], max: [1000000, 1000000, 10]}\nresolution: 0.01\n");
+  EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "huge.yaml").string()),
+            (dir_ / "huge.yaml").string() + ":3: resolution: grid of 100000000 x 100000000 x 1000 cells of 0.01 m "
+            "has 1e+19 cells (9e+10 GB), more than the limit of 2^31");
   write("bad.yaml", "mesh: [unclosed\n");
   EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "bad.yaml").string()),
             (dir_ / "bad.yaml").string() + ":1: YAML syntax error: end of sequence flow not found");
   EXPECT_EQ(error_of<std::invalid_argument>((dir_ / "absent.yaml").string()),
             (dir_ / "absent.yaml").string() + ": no such file");
-  for (const char* f : {"missing", "empty", "garbage", "outside", "typo", "both", "nobox", "name", "list", "bad"}) {
+  for (const char* f : {"missing", "empty", "garbage", "outside", "typo", "both", "nobox", "name", "list", "huge", "bad"}) {
     EXPECT_EQ(error_of<std::exception>((dir_ / (std::string(f) + ".yaml")).string()).find('\n'), std::string::npos)
         << f;
   }

@@ -196,8 +196,15 @@ TEST(Worlds, UnknownNamesAreOneLineErrors) {
     EXPECT_NE(msg.find("single_wall"), std::string::npos);
     EXPECT_EQ(msg.find('\n'), std::string::npos);
   }
-  EXPECT_THROW(load_world("cave:x1"), std::invalid_argument);
-  EXPECT_THROW(load_world("cave:"), std::invalid_argument);
+  // Seeds are digits only: -1 must not wrap to 2^64 - 1, nor a sign or space pass.
+  for (const char* bad : {"cave:x1", "cave:", "cave:-1", "cave:+1", "cave: 1", "cave:1 ", "cave:18446744073709551616"}) {
+    try {
+      load_world(bad);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("bad cave seed in '") + bad + "'"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Worlds, HumanFacesTheAreaOfInterest) {
