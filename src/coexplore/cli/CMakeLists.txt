@@ -9,4 +9,11 @@ if(COEXPLORE_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:coexplore_cli> -DSRC=${PROJECT_SOURCE_DIR}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_cli -P ${PROJECT_SOURCE_DIR}/examples/simple_scene/check_cli.cmake)
   set_tests_properties(coexplore_map_example_cli PROPERTIES LABELS cli)
+  # Every subcommand on small inputs, the error contract, the injection, figures (test/cli_test.sh).
+  foreach(section contract commands study figures)
+    add_test(NAME coexplore_cli_${section}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.sh $<TARGET_FILE:coexplore_cli> ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/cli_test_${section} ${section})
+    set_tests_properties(coexplore_cli_${section} PROPERTIES LABELS cli)
+  endforeach()
 endif()

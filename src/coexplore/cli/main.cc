@@ -41,6 +41,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);  // --help: the help text on stdout, exit 0
   } catch (const CLI::ParseError& e) {
+    // A misspelt command reads as "a subcommand is required" to the library.
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
+      std::string known;
+      for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+        known += (known.empty() ? "" : ", ") + c->get_name();
+      return fail("unknown command '" + std::string(argv[1]) + "' (commands: " + known + ")");
+    }
     return fail(std::string(e.what()) + " (see " + command_path(app) + " --help)");
   } catch (const std::exception& e) {
     return fail(e.what());
