@@ -9,4 +9,4 @@ coexplore_layer(experiments
 coexplore_layer_tests(experiments
   SOURCES test/study_runner_test.cc test/trial_test.cc test/study_config_test.cc test/heatmap2d_test.cc
           test/example_test.cc test/committed_trials_test.cc test/trial_metrics_test.cc test/report_test.cc
-          test/replay_test.cc test/recording_test.cc test/human_views_test.cc)
+          test/replay_test.cc test/recording_test.cc test/human_views_test.cc test/study_test.cc)
