@@ -15,6 +15,30 @@ option(COEXPLORE_BUILD_BENCH "Build coexplore_bench (Google Benchmark)" ON)
 include(cmake/Dependencies.cmake)
 include(cmake/Layer.cmake)
 
+# The Python module (src/coexplore/python), for Debian's /usr/bin/python3: on
+# by default when pybind11-dev and python3-dev are installed; everything else
+# builds without them. The module links the static layers, so they are built
+# position-independent (same results; DECISIONS.md, Python bindings).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  option(COEXPLORE_PYTHON "Build the coexplore Python module (pybind11)" ON)
+else()
+  option(COEXPLORE_PYTHON "Build the coexplore Python module (pybind11)" OFF)
+endif()
+if(COEXPLORE_PYTHON)
+  if(NOT (Python3_FOUND AND pybind11_FOUND))
+    message(FATAL_ERROR "COEXPLORE_PYTHON needs Python 3 development files and pybind11 "
+                        "(Debian: python3-dev pybind11-dev)")
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 if(COEXPLORE_BUILD_TESTS)
   enable_testing()
   include(GoogleTest)
@@ -35,6 +59,9 @@ if(COEXPLORE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 include(cmake/Install.cmake)
+if(COEXPLORE_PYTHON)
+  add_subdirectory(src/coexplore/python)
+endif()
 
 # The figure scripts' own tests (Debian's python3-matplotlib, /usr/bin/python3).
 if(COEXPLORE_BUILD_TESTS)

@@ -75,13 +75,17 @@ void Explorer::check_camera(const DepthCamera& camera, const SensorConfig& senso
   }
 }
 
-void Explorer::check_pose(const Eigen::Isometry3d& pose, const char* call) const {
+void check_rigid_pose(const Eigen::Isometry3d& pose, const char* call) {
   if (!finite_pose(pose)) throw std::invalid_argument(fmt::format("{}: the pose is not finite", call));
   const double err = rigidity_error(pose);
   if (!(err <= kRigidTolerance)) {
     throw std::invalid_argument(fmt::format(
         "{}: the pose's rotation is not a rotation (off by {:.2g}; normalise the quaternion)", call, err));
   }
+}
+
+void Explorer::check_pose(const Eigen::Isometry3d& pose, const char* call) const {
+  check_rigid_pose(pose, call);
   const Eigen::Vector3d p = pose.translation();
   if (!geometry_.contains(p)) {
     throw std::invalid_argument(fmt::format("{}: the camera at ({}, {}, {}) lies outside the map [{}, {}, {}] - [{}, {}, {}]",

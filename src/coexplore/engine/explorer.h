@@ -34,6 +34,12 @@
 
 namespace coexplore {
 
+/// Throws std::invalid_argument, the message starting with `call`, unless
+/// `pose` is finite and its rotation block is a rotation (R^T R = I and
+/// det R = 1 within 1e-3, the tolerance of recorded quaternions). Every pose
+/// the engine takes is checked so; bindings check theirs the same way.
+void check_rigid_pose(const Eigen::Isometry3d& pose, const char* call);
+
 /// The frame a frame's points are expressed in.
 enum class PointFrame {
   kCamera,  ///< the sensor's optical frame (z forward, x right, y down)

@@ -75,6 +75,8 @@ uint64_t mix(uint64_t a, uint64_t b) {
 
 }  // namespace
 
+uint64_t trial_stream_seed(uint64_t seed, uint64_t stream) { return mix(seed, stream); }
+
 ExplorerConfig TrialConfig::explorer_config(const World& world) const {
   ExplorerConfig e;
   const double res = resolution > 0 ? resolution : world.resolution;

@@ -55,6 +55,11 @@ struct TrialOutcome {
   std::unique_ptr<OccupancyGrid> map;       ///< the final map
 };
 
+/// The seed of one of a trial's random streams: stream 1 draws the robot's
+/// start, 2 the human view's sensor noise, 1000 + k the noise of robot frame k.
+/// A client repeating a trial's loop step by step draws from the same streams.
+uint64_t trial_stream_seed(uint64_t seed, uint64_t stream);
+
 /// Runs one trial. Deterministic for a given (world, objective, seed, config):
 /// the robot's start and any sensor noise derive from `seed` only.
 TrialOutcome run_trial(const World& world, const std::string& objective, uint64_t seed,

@@ -1,0 +1,129 @@
+#pragma once
+// What the binding's files share: the numpy conversions (every argument check
+// raises ValueError through std::invalid_argument), the Python-side objects
+// that own engine state (Engine, MapData, PyCamera) and one bind_* function
+// per file. The binding is a client of the engine: it only converts and
+// forwards.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coexplore/engine/explorer.h"
+#include "coexplore/engine/explorer_config.h"
+#include "coexplore/sensor/depth_camera.h"
+
+namespace coexplore::python {
+
+namespace py = pybind11;
+
+/// A depth camera and the metres per unit of its uint16 images.
+struct PyCamera {
+  DepthCamera camera;
+  double depth_scale = 0.001;
+};
+
+/// A map as Python sees it: the grid (an engine's, or owned when it is a
+/// finished trial's), the config it was built with, and the ROI as one byte
+/// per cell. The grid keeps the ROI as a bit of its flag bytes, which numpy
+/// cannot view; roi is that bit, refreshed in place whenever the ROI can change
+/// (a human view), so a Python view of it stays current.
+class MapData {
+ public:
+  /// An engine's map: `explorer` and `mutex` outlive this object.
+  MapData(const Explorer& explorer, std::mutex& mutex);
+  /// A finished map owned here, built with `config`.
+  MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config);
+
+  const OccupancyGrid& grid() const { return *grid_; }
+  const ExplorerConfig& config() const { return config_; }
+  const uint8_t* roi_data() const { return roi_.data(); }
+  /// Copies the grid's ROI bit into roi (call with the engine locked).
+  void refresh_roi();
+  /// The stats.json keys: the engine's stats(), or map_stats_json for an owned map.
+  nlohmann::json stats() const;
+  /// Serialises readers of the grid with the engine's changes (a no-op lock for an owned map).
+  std::unique_lock<std::mutex> lock() const { return std::unique_lock<std::mutex>(*mutex_); }
+
+ private:
+  std::unique_ptr<OccupancyGrid> owned_;
+  const OccupancyGrid* grid_;
+  const Explorer* explorer_ = nullptr;
+  ExplorerConfig config_;
+  std::unique_ptr<std::mutex> own_mutex_;
+  std::mutex* mutex_;
+  std::vector<uint8_t> roi_;
+};
+
+/// Python's Explorer: the engine, its map and the lock that serialises the
+/// calls that change it (they run without the GIL).
+struct Engine : std::enable_shared_from_this<Engine> {
+  Engine(const ExplorerConfig& config, const std::string& objective);
+  std::mutex mutex;
+  Explorer explorer;
+  MapData map;
+};
+
+// ---- conversions (convert.cc); `what` names the argument in messages ----
+
+/// A 4x4 world-from-camera array (any real dtype): finite, bottom row
+/// [0, 0, 0, 1] and a rotation block (check_rigid_pose).
+Eigen::Isometry3d to_pose(py::handle obj, const char* what);
+/// A 4x4 float64 array of a pose.
+py::array pose_array(const Eigen::Isometry3d& pose);
+/// A length-3 vector of finite numbers.
+Eigen::Vector3d to_vec3(py::handle obj, const char* what);
+/// K 4x4 poses (a (K, 4, 4) array or a sequence of 4x4 arrays), each checked as to_pose.
+std::vector<Eigen::Isometry3d> to_poses(py::handle obj, const char* what);
+
+/// An N x 3 float32 or float64 array of points, viewed when it is C-contiguous
+/// float32 and rounded to float32 otherwise (the engine's point type). Finiteness
+/// is left to the engine, which names the bad point. `array` must outlive the span.
+class Points {
+ public:
+  Points(py::handle obj, const char* what);
+  std::span<const Eigen::Vector3f> span() const { return span_; }
+
+ private:
+  py::array array_;
+  std::vector<Eigen::Vector3f> copy_;
+  std::span<const Eigen::Vector3f> span_;
+};
+
+/// An H x W depth image of `camera`: uint16 times camera.depth_scale, or float32 metres.
+DepthImage to_depth(py::handle obj, const PyCamera& camera, const char* what);
+/// A float32 H x W copy of a depth image.
+py::array depth_array(const DepthImage& image);
+
+/// A read-only view of `count` cells of T at `data`, shaped (nx, ny, nz) in
+/// the grid's storage order (x fastest: Fortran order); `base` keeps the memory alive.
+template <class T>
+py::array grid_view(const T* data, const Eigen::Vector3i& dims, py::handle base);
+/// A fresh (nx, ny, nz) Fortran-ordered array of `values` (one per cell in grid order).
+template <class T>
+py::array grid_array(const std::vector<T>& values, const Eigen::Vector3i& dims);
+
+/// JSON as Python dicts, lists, numbers, strings, bools and None.
+py::object to_python(const nlohmann::json& j);
+/// A str or os.PathLike as a filesystem path (TypeError otherwise).
+std::string to_path(py::handle obj);
+
+/// The config `coexplore map` takes, at a str or os.PathLike path (config.cc).
+ExplorerConfig load_config(py::object path);
+
+// ---- one per file ----
+void bind_config(py::module_& m);
+void bind_map(py::module_& m);
+void bind_engine(py::module_& m);
+void bind_objective(py::module_& m);
+void bind_sim(py::module_& m);
+
+}  // namespace coexplore::python

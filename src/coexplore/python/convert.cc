@@ -1,0 +1,202 @@
+// numpy <-> engine types. Bad arrays throw std::invalid_argument (ValueError)
+// naming the argument, its shape or dtype; values are checked where the engine
+// would not check them itself.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "coexplore/python/bindings.h"
+
+namespace coexplore::python {
+namespace {
+
+std::string shape_text(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+std::string dtype_text(const py::array& a) { return py::str(a.dtype()).cast<std::string>(); }
+
+// obj as an array; anything numpy cannot take as an array is a ValueError too.
+py::array as_array(py::handle obj, const char* what) {
+  try {
+    return py::array::ensure(obj);
+  } catch (const py::error_already_set&) {
+  }
+  throw std::invalid_argument(fmt::format("{}: not an array", what));
+}
+
+// A real-valued array of `shape` as float64 (C order).
+py::array_t<double, py::array::c_style> real_array(py::handle obj, const char* what,
+                                                   std::initializer_list<py::ssize_t> shape) {
+  const py::array a = as_array(obj, what);
+  const char kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u') {
+    throw std::invalid_argument(fmt::format("{}: expected real numbers, got dtype {}", what, dtype_text(a)));
+  }
+  bool ok = a.ndim() == static_cast<py::ssize_t>(shape.size());
+  for (size_t i = 0; ok && i < shape.size(); ++i) ok = a.shape(static_cast<py::ssize_t>(i)) == shape.begin()[i];
+  if (!ok) {
+    std::string want = "(";
+    for (size_t i = 0; i < shape.size(); ++i) want += (i ? ", " : "") + std::to_string(shape.begin()[i]);
+    throw std::invalid_argument(
+        fmt::format("{}: expected shape {}{}, got {}", what, want, shape.size() == 1 ? ",)" : ")", shape_text(a)));
+  }
+  return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+}
+
+Eigen::Isometry3d pose_from(const double* m, const char* what) {
+  Eigen::Matrix4d mat;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) mat(r, c) = m[4 * r + c];
+  if (!mat.allFinite()) throw std::invalid_argument(fmt::format("{}: the pose is not finite", what));
+  if (mat.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
+    throw std::invalid_argument(fmt::format("{}: the bottom row of the pose is ({}, {}, {}, {}), not (0, 0, 0, 1)",
+                                            what, mat(3, 0), mat(3, 1), mat(3, 2), mat(3, 3)));
+  }
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.matrix() = mat;
+  check_rigid_pose(pose, what);
+  return pose;
+}
+
+}  // namespace
+
+Eigen::Isometry3d to_pose(py::handle obj, const char* what) {
+  return pose_from(real_array(obj, what, {4, 4}).data(), what);
+}
+
+std::vector<Eigen::Isometry3d> to_poses(py::handle obj, const char* what) {
+  py::array a = as_array(obj, what);
+  if (a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4) {
+    throw std::invalid_argument(fmt::format("{}: expected shape (K, 4, 4), got {}", what, shape_text(a)));
+  }
+  const auto k = a.shape(0);
+  const auto d = real_array(a, what, {k, 4, 4});
+  std::vector<Eigen::Isometry3d> poses;
+  poses.reserve(static_cast<size_t>(k));
+  for (py::ssize_t i = 0; i < k; ++i) {
+    const std::string name = fmt::format("{}[{}]", what, i);
+    poses.push_back(pose_from(d.data() + 16 * i, name.c_str()));
+  }
+  return poses;
+}
+
+py::array pose_array(const Eigen::Isometry3d& pose) {
+  py::array_t<double> a({4, 4});
+  auto w = a.mutable_unchecked<2>();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) w(r, c) = pose.matrix()(r, c);
+  return a;
+}
+
+Eigen::Vector3d to_vec3(py::handle obj, const char* what) {
+  const auto a = real_array(obj, what, {3});
+  const Eigen::Vector3d v(a.at(0), a.at(1), a.at(2));
+  if (!v.allFinite()) throw std::invalid_argument(fmt::format("{}: ({}, {}, {}) is not finite", what, v.x(), v.y(), v.z()));
+  return v;
+}
+
+Points::Points(py::handle obj, const char* what) {
+  array_ = as_array(obj, what);
+  if (array_.ndim() != 2 || array_.shape(1) != 3) {
+    throw std::invalid_argument(fmt::format("{}: expected shape (N, 3), got {}", what, shape_text(array_)));
+  }
+  const size_t n = static_cast<size_t>(array_.shape(0));
+  const bool is_f32 = array_.dtype().is(py::dtype::of<float>());
+  if (!is_f32 && !array_.dtype().is(py::dtype::of<double>())) {
+    throw std::invalid_argument(fmt::format("{}: expected float32 or float64, got dtype {}", what, dtype_text(array_)));
+  }
+  if (is_f32 && (array_.flags() & py::array::c_style)) {
+    // An N x 3 C-contiguous float32 array is N packed Vector3f: no copy.
+    span_ = {reinterpret_cast<const Eigen::Vector3f*>(array_.data()), n};
+    return;
+  }
+  const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array_);
+  copy_.resize(n);
+  for (size_t i = 0; i < n; ++i) copy_[i] = Eigen::Vector3d(d.data()[3 * i], d.data()[3 * i + 1], d.data()[3 * i + 2]).cast<float>();
+  span_ = copy_;
+}
+
+DepthImage to_depth(py::handle obj, const PyCamera& camera, const char* what) {
+  const py::array a = as_array(obj, what);
+  const Intrinsics& k = camera.camera.intrinsics();
+  if (a.ndim() != 2 || a.shape(0) != k.height || a.shape(1) != k.width) {
+    throw std::invalid_argument(
+        fmt::format("{}: expected shape ({}, {}) (height, width of the camera), got {}", what, k.height, k.width,
+                    shape_text(a)));
+  }
+  DepthImage image{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
+  if (a.dtype().is(py::dtype::of<uint16_t>())) {
+    // As the depth-PNG reader converts: float(units * scale).
+    const auto u = py::array_t<uint16_t, py::array::c_style | py::array::forcecast>::ensure(a);
+    for (size_t i = 0; i < image.depth.size(); ++i)
+      image.depth[i] = static_cast<float>(u.data()[i] * camera.depth_scale);
+  } else if (a.dtype().is(py::dtype::of<float>())) {
+    const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+    std::copy(f.data(), f.data() + image.depth.size(), image.depth.begin());
+  } else {
+    throw std::invalid_argument(
+        fmt::format("{}: expected uint16 (units of depth_scale) or float32 (metres), got dtype {}", what, dtype_text(a)));
+  }
+  return image;
+}
+
+py::array depth_array(const DepthImage& image) {
+  py::array_t<float> a({image.height, image.width});
+  std::copy(image.depth.begin(), image.depth.end(), a.mutable_data());
+  return a;
+}
+
+template <class T>
+py::array grid_view(const T* data, const Eigen::Vector3i& dims, py::handle base) {
+  const py::ssize_t s = sizeof(T);
+  py::array a(py::dtype::of<T>(), {py::ssize_t(dims.x()), py::ssize_t(dims.y()), py::ssize_t(dims.z())},
+              {s, s * dims.x(), s * dims.x() * dims.y()}, data, base);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+template py::array grid_view<float>(const float*, const Eigen::Vector3i&, py::handle);
+template py::array grid_view<bool>(const bool*, const Eigen::Vector3i&, py::handle);
+
+template <class T>
+py::array grid_array(const std::vector<T>& values, const Eigen::Vector3i& dims) {
+  const py::ssize_t s = sizeof(T);
+  py::array_t<T> a({py::ssize_t(dims.x()), py::ssize_t(dims.y()), py::ssize_t(dims.z())},
+                   {s, s * dims.x(), s * dims.x() * dims.y()});
+  std::copy(values.begin(), values.end(), a.mutable_data());
+  return a;
+}
+template py::array grid_array<uint8_t>(const std::vector<uint8_t>&, const Eigen::Vector3i&);
+
+py::object to_python(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null: return py::none();
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<uint64_t>());
+    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string: return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& e : j) l.append(to_python(e));
+      return l;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = to_python(it.value());
+      return d;
+    }
+    default: return py::none();  // binary and discarded values: the engine writes neither
+  }
+}
+
+std::string to_path(py::handle obj) {
+  if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
+  const py::object os = py::module_::import("os");
+  return os.attr("fspath")(obj).cast<std::string>();  // TypeError for anything but a path
+}
+
+}  // namespace coexplore::python

@@ -1,0 +1,195 @@
+// coexplore.Map: read-only numpy views of the shared map and its geometry.
+//
+// Memory layout: the grid stores cell (ix, iy, iz) at linear index
+// ix + nx * (iy + ny * iz) (GridGeometry::linear), x fastest. The views have
+// shape (nx, ny, nz) and strides (s, s * nx, s * nx * ny) for an item of s
+// bytes: Fortran order, so view[ix, iy, iz] is that cell and
+// view.ravel(order="F") is the C++ array.
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "coexplore/io/map_writers.h"
+#include "coexplore/python/bindings.h"
+
+namespace coexplore::python {
+
+MapData::MapData(const Explorer& explorer, std::mutex& mutex)
+    : grid_(&explorer.map()),
+      explorer_(&explorer),
+      config_(explorer.config()),
+      mutex_(&mutex),
+      roi_(static_cast<size_t>(explorer.map().num_cells()), 0) {}
+
+MapData::MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config)
+    : owned_(std::move(grid)),
+      grid_(owned_.get()),
+      config_(std::move(config)),
+      own_mutex_(std::make_unique<std::mutex>()),
+      mutex_(own_mutex_.get()),
+      roi_(static_cast<size_t>(grid_->num_cells()), 0) {
+  refresh_roi();
+}
+
+void MapData::refresh_roi() {
+  for (int64_t i = 0; i < grid_->num_cells(); ++i) roi_[static_cast<size_t>(i)] = grid_->roi(i) ? 1 : 0;
+}
+
+nlohmann::json MapData::stats() const { return explorer_ ? explorer_->stats() : map_stats_json(*grid_); }
+
+namespace {
+
+// A (3,) or (N, 3) array of numbers as rows of doubles; `single` for (3,).
+std::vector<Eigen::Vector3d> rows_of(py::object obj, const char* what, bool& single) {
+  py::array a;
+  try {
+    a = py::array::ensure(obj);
+  } catch (const py::error_already_set&) {
+  }
+  const char kind = a ? a.dtype().kind() : '?';
+  if (kind != 'f' && kind != 'i' && kind != 'u') {
+    throw std::invalid_argument(fmt::format("{}: expected an array of numbers", what));
+  }
+  single = a.ndim() == 1;
+  if (!((single && a.shape(0) == 3) || (a.ndim() == 2 && a.shape(1) == 3))) {
+    throw std::invalid_argument(fmt::format("{}: expected shape (3,) or (N, 3)", what));
+  }
+  const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+  std::vector<Eigen::Vector3d> rows(single ? 1 : static_cast<size_t>(a.shape(0)));
+  for (size_t i = 0; i < rows.size(); ++i) rows[i] = Eigen::Vector3d(d.data() + 3 * i);
+  return rows;
+}
+
+template <class T>
+py::array rows_array(const std::vector<Eigen::Matrix<T, 3, 1>>& rows, bool single) {
+  py::array_t<T> a = single ? py::array_t<T>(3) : py::array_t<T>({py::ssize_t(rows.size()), py::ssize_t(3)});
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (int k = 0; k < 3; ++k) a.mutable_data()[3 * i + k] = rows[i][k];
+  return a;
+}
+
+const MapData& data(py::object self) { return self.cast<const MapData&>(); }
+
+}  // namespace
+
+void bind_map(py::module_& m) {
+  py::class_<MapData, std::shared_ptr<MapData>>(
+      m, "Map",
+      "The shared occupancy map: a dense grid of nx x ny x nz cubic cells. The arrays log_odds, roi and "
+      "distance are read-only views of shape (nx, ny, nz) (no copy; they change as frames are fused) in the "
+      "grid's storage order: x fastest, strides (s, s*nx, s*nx*ny) bytes (Fortran order), so a[ix, iy, iz] is "
+      "cell (ix, iy, iz) and a.ravel(order='F') is the C++ array. A view keeps its map (and its Explorer) alive.")
+      .def_property_readonly(
+          "log_odds", [](py::object self) { return grid_view(data(self).grid().log_odds_data(), data(self).grid().geometry().dims(), self); },
+          "float32 occupancy log-odds per cell (0 = unknown or p = 0.5), clamped to the robot model's bounds.")
+      .def_property_readonly(
+          "roi",
+          [](py::object self) {
+            return grid_view(reinterpret_cast<const bool*>(data(self).roi_data()), data(self).grid().geometry().dims(), self);
+          },
+          "bool ROI flag per cell: in the union of the human views' frusta. A view of a byte-per-cell copy of "
+          "the grid's ROI bit, refreshed in place by every human view (the only input that changes the ROI).")
+      .def_property_readonly(
+          "distance", [](py::object self) { return grid_view(data(self).grid().distance_data(), data(self).grid().geometry().dims(), self); },
+          "float32 distance (m) from the cell centre to the nearest hit cell seen along a ray (eq. 1); inf "
+          "where none was.")
+      .def(
+          "state",
+          [](const MapData& d) {
+            std::vector<uint8_t> codes(static_cast<size_t>(d.grid().num_cells()));
+            {
+              py::gil_scoped_release release;
+              auto lock = d.lock();
+              for (int64_t i = 0; i < d.grid().num_cells(); ++i) codes[i] = static_cast<uint8_t>(d.grid().state(i));
+            }
+            return grid_array(codes, d.grid().geometry().dims());
+          },
+          "A fresh uint8 (nx, ny, nz) array of cell codes: 0 unknown, 1 free, 2 occupied (log-odds >= 0).")
+      .def(
+          "stats",
+          [](const MapData& d) {
+            nlohmann::json j;
+            {
+              py::gil_scoped_release release;
+              auto lock = d.lock();
+              j = d.stats();
+            }
+            return to_python(j);
+          },
+          "The stats.json of Explorer.save as a dict: cell counts (unknown, free, occupied, roi, roi_*), "
+          "map_entropy_bits, roi_entropy_bits, grid, and for an engine's map objective, human_views, "
+          "robot_frames and plans.")
+      .def_property_readonly("shape", [](const MapData& d) {
+            const CellIndex& n = d.grid().geometry().dims();
+            return py::make_tuple(n.x(), n.y(), n.z());
+          }, "(nx, ny, nz).")
+      .def_property_readonly("num_cells", [](const MapData& d) { return d.grid().num_cells(); }, "nx * ny * nz.")
+      .def_property_readonly("resolution", [](const MapData& d) { return d.grid().geometry().resolution(); },
+                             "Cell edge (m).")
+      .def_property_readonly("origin", [](const MapData& d) {
+            return rows_array<double>({d.grid().geometry().min()}, true);
+          }, "The grid's lower corner (m): cell (0, 0, 0) spans origin .. origin + resolution.")
+      .def_property_readonly("map_entropy_bits", [](const MapData& d) { auto l = d.lock(); return d.grid().map_entropy_bits(); },
+                             "Sum of the cells' binary entropies (bits; an unknown cell counts 1).")
+      .def_property_readonly("roi_entropy_bits", [](const MapData& d) { auto l = d.lock(); return d.grid().roi_entropy_bits(); },
+                             "The same sum over the ROI cells.")
+      .def_property_readonly("config", [](const MapData& d) { return d.config(); },
+                             "The Config the map was built with (score_viewpoints scores with its objective settings).")
+      .def(
+          "contains",
+          [](const MapData& d, py::object points) {
+            bool single = false;
+            const auto rows = rows_of(points, "contains: points", single);
+            py::array_t<bool> out(static_cast<py::ssize_t>(rows.size()));
+            for (size_t i = 0; i < rows.size(); ++i) out.mutable_data()[i] = d.grid().geometry().contains(rows[i]);
+            return single ? py::object(py::bool_(out.at(0))) : py::object(out);
+          },
+          py::arg("points"), "Whether each world point (m) lies inside the grid box: a bool, or a bool array for (N, 3).")
+      .def(
+          "world_to_cell",
+          [](const MapData& d, py::object points) {
+            bool single = false;
+            const auto rows = rows_of(points, "world_to_cell: points", single);
+            const GridGeometry& g = d.grid().geometry();
+            std::vector<Eigen::Matrix<int64_t, 3, 1>> cells;
+            for (size_t i = 0; i < rows.size(); ++i) {
+              if (!g.contains(rows[i])) {
+                throw std::invalid_argument(fmt::format("world_to_cell: point {} ({}, {}, {}) lies outside the map", i,
+                                                        rows[i].x(), rows[i].y(), rows[i].z()));
+              }
+              cells.push_back(g.cell_of(rows[i]).cast<int64_t>());
+            }
+            return rows_array(cells, single);
+          },
+          py::arg("points"),
+          "The (ix, iy, iz) cell of each world point (m), int64, shape (3,) or (N, 3) like the input (floor "
+          "convention: a point on a face belongs to the upper cell). ValueError for a point outside the map.")
+      .def(
+          "cell_to_world",
+          [](const MapData& d, py::object cells) {
+            bool single = false;
+            const auto rows = rows_of(cells, "cell_to_world: cells", single);
+            const GridGeometry& g = d.grid().geometry();
+            std::vector<Eigen::Vector3d> centres;
+            for (size_t i = 0; i < rows.size(); ++i) {
+              const Eigen::Array3d r = rows[i].array();
+              if (!((r >= 0).all() && (r < g.dims().cast<double>().array()).all() && (r == r.floor()).all())) {
+                throw std::invalid_argument(fmt::format("cell_to_world: cell {} ({}, {}, {}) is not a cell of the {}x{}x{} map", i,
+                                                        rows[i].x(), rows[i].y(), rows[i].z(), g.dims().x(), g.dims().y(),
+                                                        g.dims().z()));
+              }
+              centres.push_back(g.center(CellIndex(rows[i].cast<int>())));
+            }
+            return rows_array(centres, single);
+          },
+          py::arg("cells"),
+          "The world centre (m) of each (ix, iy, iz) cell, float64, shape (3,) or (N, 3) like the input. "
+          "ValueError for an index outside the grid.")
+      .def("__repr__", [](const MapData& d) {
+        const GridGeometry& g = d.grid().geometry();
+        return fmt::format("Map({}x{}x{} cells of {} m from ({}, {}, {}))", g.dims().x(), g.dims().y(), g.dims().z(),
+                           g.resolution(), g.min().x(), g.min().y(), g.min().z());
+      });
+}
+
+}  // namespace coexplore::python

@@ -1,0 +1,180 @@
+"""Bad arguments raise ValueError, calls out of order RuntimeError, each with
+the C++ one-line message naming what is wrong; a failed call changes nothing."""
+
+import numpy as np
+import pytest
+
+import coexplore
+from conftest import EXAMPLE, read_observation_pose, read_ply_xyz
+
+HUMAN_POSE = read_observation_pose(EXAMPLE / "human.yaml")
+CLOUD = read_ply_xyz(EXAMPLE / "human_cloud.ply")
+
+
+@pytest.fixture()
+def ex():
+    return coexplore.Explorer(coexplore.load_config(EXAMPLE / "config.yaml"), "oavi")
+
+
+@pytest.fixture()
+def seen(ex):
+    ex.add_human_view(0.0, HUMAN_POSE, points=CLOUD)
+    return ex
+
+
+def one_line(excinfo, *needles):
+    text = str(excinfo.value)
+    assert "\n" not in text, text
+    for n in needles:
+        assert n in text, f"{n!r} not in {text!r}"
+
+
+def scaled(pose, s):
+    p = pose.copy()
+    p[:3, :3] *= s
+    return p
+
+
+def sheared(pose):
+    p = pose.copy()
+    p[0, 1] += 0.05
+    return p
+
+
+@pytest.mark.parametrize("points, needles", [
+    (np.zeros((5, 2), np.float32), ["add_human_view: points", "(N, 3)", "(5, 2)"]),
+    (np.zeros(3, np.float32), ["(N, 3)", "(3,)"]),
+    (np.zeros((5, 3, 1), np.float32), ["(N, 3)", "(5, 3, 1)"]),
+    (np.zeros((5, 3), np.int32), ["float32 or float64", "int32"]),
+    (np.zeros((5, 3), np.float16), ["float32 or float64", "float16"]),
+    (np.array([["a", "b", "c"]]), ["float32 or float64", "<U1"]),
+    (np.array([[0, 0, 1], [np.nan, 0, 1]], np.float32), ["point 1 of 2 is not finite"]),
+    (np.array([[0, 0, np.inf]]), ["point 0 of 1 is not finite"]),
+])
+def test_bad_points(ex, points, needles):
+    before = ex.map.log_odds.copy()
+    with pytest.raises(ValueError) as e:
+        ex.add_human_view(0.0, HUMAN_POSE, points=points)
+    one_line(e, *needles)
+    np.testing.assert_array_equal(ex.map.log_odds, before)
+    assert not ex.map.roi.any()
+
+
+@pytest.mark.parametrize("pose, needles", [
+    (np.eye(3), ["pose", "(4, 4)", "(3, 3)"]),
+    (np.eye(4)[:3], ["(4, 4)", "(3, 4)"]),
+    (np.full((4, 4), np.nan), ["the pose is not finite"]),
+    (scaled(HUMAN_POSE, 1.01), ["not a rotation"]),
+    (sheared(HUMAN_POSE), ["not a rotation"]),
+    (np.diag([1.0, 1.0, -1.0, 1.0]), ["not a rotation"]),  # a reflection
+    (np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0.5, 1]], float), ["bottom row"]),
+    (np.array([["a"] * 4] * 4), ["real numbers", "<U1"]),
+])
+def test_bad_pose(ex, pose, needles):
+    with pytest.raises(ValueError) as e:
+        ex.add_human_view(0.0, pose, points=CLOUD)
+    one_line(e, "add_human_view", *needles)
+
+
+def test_pose_outside_the_map(ex):
+    pose = HUMAN_POSE.copy()
+    pose[:3, 3] = [100.0, 0.0, 0.0]
+    with pytest.raises(ValueError) as e:
+        ex.add_human_view(0.0, pose, points=CLOUD)
+    one_line(e, "outside the map")
+
+
+def test_bad_depth(seen):
+    cam = seen.config.robot_camera
+    pose = read_observation_pose(EXAMPLE / "robot.yaml")
+    with pytest.raises(ValueError) as e:
+        seen.add_robot_frame(1.0, pose, depth=np.zeros((cam.width, cam.height), np.uint16), camera=cam)
+    one_line(e, "add_robot_frame: depth", f"({cam.height}, {cam.width})", f"({cam.width}, {cam.height})")
+    with pytest.raises(ValueError) as e:
+        seen.add_robot_frame(1.0, pose, depth=np.zeros((cam.height, cam.width), np.uint8), camera=cam)
+    one_line(e, "uint16", "float32", "uint8")
+    with pytest.raises(ValueError) as e:
+        seen.add_robot_frame(1.0, pose, depth=np.zeros((cam.height, cam.width), np.uint16))
+    one_line(e, "depth needs its camera")
+    with pytest.raises(ValueError) as e:
+        seen.add_robot_frame(1.0, pose, depth=np.zeros((cam.height, cam.width), np.uint16), camera=seen.config.human_camera)
+    one_line(e, "max range")
+    with pytest.raises(ValueError) as e:
+        seen.add_robot_frame(1.0, pose, points=CLOUD, depth=np.zeros((cam.height, cam.width), np.uint16), camera=cam)
+    one_line(e, "exactly one")
+    with pytest.raises(ValueError) as e:
+        seen.add_robot_frame(1.0, pose, points=CLOUD, frame="body")
+    one_line(e, "'camera' or 'world'", "body")
+
+
+def test_calls_out_of_order(ex):
+    with pytest.raises(RuntimeError) as e:
+        ex.add_robot_frame(0.0, HUMAN_POSE, points=CLOUD)
+    one_line(e, "no human view yet")
+    with pytest.raises(RuntimeError) as e:
+        ex.plan(0.0, [0.0, 0.0, 1.6], 0.0)
+    one_line(e, "no human view yet")
+    with pytest.raises(RuntimeError) as e:
+        ex.reference_state(0.0)
+    one_line(e, "no plan yet")
+    ex.add_human_view(5.0, HUMAN_POSE, points=CLOUD)
+    with pytest.raises(ValueError) as e:
+        ex.add_human_view(4.0, HUMAN_POSE, points=CLOUD)
+    one_line(e, "older than the last human view")
+
+
+def test_bad_plan_state(seen):
+    with pytest.raises(ValueError) as e:
+        seen.plan(0.0, [0.0, 0.0], 0.0)
+    one_line(e, "plan: position", "(3,)", "(2,)")
+    with pytest.raises(ValueError) as e:
+        seen.plan(0.0, [0.0, np.nan, 1.6], 0.0)
+    one_line(e, "plan: position", "not finite")
+    with pytest.raises(ValueError) as e:
+        seen.plan(0.0, [0.0, 0.0, 1.6], 0.0, velocity=[1.0, 0.0, np.inf])
+    one_line(e, "plan: velocity")
+    with pytest.raises(ValueError):
+        seen.plan(0.0, [100.0, 0.0, 1.6], 0.0)  # outside the map (the planner's message)
+
+
+def test_bad_names_and_files(tmp_path):
+    with pytest.raises(ValueError) as e:
+        coexplore.Explorer(coexplore.load_config(EXAMPLE / "config.yaml"), "ovai")
+    one_line(e, "ovai")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((EXAMPLE / "config.yaml").read_text().replace("resolution: 0.3", "resolutoin: 0.3"))
+    with pytest.raises(ValueError) as e:
+        coexplore.load_config(bad)
+    one_line(e, str(bad), "resolutoin")
+    with pytest.raises(ValueError) as e:
+        coexplore.load_config(tmp_path / "missing.yaml")
+    one_line(e, "missing.yaml")
+    with pytest.raises(ValueError) as e:
+        coexplore.load_world("no_such_world")
+    one_line(e, "no_such_world")
+    with pytest.raises(TypeError):
+        coexplore.load_config(42)
+
+
+def test_bad_map_queries(seen):
+    m = seen.map
+    with pytest.raises(ValueError) as e:
+        m.world_to_cell([[0.0, 0.0, 1.0], [50.0, 0.0, 0.0]])
+    one_line(e, "point 1", "outside the map")
+    with pytest.raises(ValueError) as e:
+        m.cell_to_world([m.shape[0], 0, 0])
+    one_line(e, "not a cell")
+    with pytest.raises(ValueError) as e:
+        m.cell_to_world([0.5, 0, 0])
+    one_line(e, "not a cell")
+    with pytest.raises(ValueError):
+        m.world_to_cell(np.zeros((2, 2)))
+    with pytest.raises(ValueError) as e:
+        coexplore.score_viewpoints(m, "oavi", np.eye(4))
+    one_line(e, "(K, 4, 4)", "(4, 4)")
+    with pytest.raises(ValueError) as e:
+        coexplore.score_viewpoints(m, "oavi", [scaled(HUMAN_POSE, 2.0)])
+    one_line(e, "poses[0]", "not a rotation")
+    with pytest.raises(ValueError) as e:
+        coexplore.score_viewpoints(m, "nope", [HUMAN_POSE])
+    one_line(e, "nope")

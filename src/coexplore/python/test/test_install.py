@@ -1,0 +1,48 @@
+"""`cmake --install` puts the module where /usr/bin/python3 finds it under the
+prefix; it imports from there with nothing of the build tree on the path."""
+
+import os
+import pathlib
+import subprocess
+import sysconfig
+
+import pytest
+
+from conftest import EXAMPLE
+
+
+def test_import_from_an_installed_tree(tmp_path):
+    build = os.environ.get("COEXPLORE_BUILD_DIR")
+    rel = os.environ.get("COEXPLORE_PYTHON_INSTALL_DIR")
+    if not build or not rel:
+        pytest.fail("run through ctest: COEXPLORE_BUILD_DIR and COEXPLORE_PYTHON_INSTALL_DIR are not set")
+    prefix = tmp_path / "prefix"
+    r = subprocess.run(["cmake", "--install", build, "--prefix", str(prefix)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    site = prefix / rel
+    names = sorted(p.name for p in site.iterdir())
+    assert "coexplore.pyi" in names
+    assert [n for n in names if n.endswith(".so")] == ["coexplore" + sysconfig.get_config_var("EXT_SUFFIX")]
+    script = (
+        "import coexplore, sys\n"
+        "print(coexplore.__file__)\n"
+        f"ex = coexplore.Explorer(coexplore.load_config({str(EXAMPLE / 'config.yaml')!r}))\n"
+        "print(ex.map.shape)\n")
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    env["PYTHONPATH"] = str(site)
+    r = subprocess.run(["/usr/bin/python3", "-c", script], capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert pathlib.Path(lines[0]).resolve().parent == site.resolve()
+    assert lines[1] == "(40, 40, 16)"
+
+
+def test_the_default_prefix_is_on_debians_path():
+    """The install directory, under /usr/local (CMake's default prefix) and
+    /usr, is one /usr/bin/python3 searches without PYTHONPATH."""
+    rel = os.environ["COEXPLORE_PYTHON_INSTALL_DIR"]
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    r = subprocess.run(["/usr/bin/python3", "-c", "import sys; print('\\n'.join(sys.path))"], capture_output=True,
+                       text=True, env=env)
+    path = set(r.stdout.splitlines())
+    assert f"/usr/local/{rel}" in path and f"/usr/{rel}" in path
