@@ -15,7 +15,7 @@ install(TARGETS coexplore_all coexplore_octomap EXPORT coexploreTargets)
 # Not the tests' helpers, nor the command's own headers (cli is no library).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/coexplore DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h"
-        PATTERN test EXCLUDE PATTERN tools EXCLUDE PATTERN cli EXCLUDE)
+        PATTERN test EXCLUDE PATTERN tools EXCLUDE PATTERN cli EXCLUDE PATTERN ros EXCLUDE)
 
 # The command, and the figure scripts it runs: it looks for them in
 # <exe>/../share/coexplore/python, so bin/ and share/ must stay siblings.

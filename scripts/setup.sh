@@ -8,6 +8,13 @@ PACKAGES=(build-essential cmake pkg-config
   libeigen3-dev libembree-dev libtbb-dev libyaml-cpp-dev libcli11-dev
   libspdlog-dev libfmt-dev nlohmann-json3-dev liboctomap-dev libassimp-dev
   libstb-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib)
+# The ROS 1 layer (src/coexplore/ros), only when COEXPLORE_ROS=ON (scripts/test.sh
+# sets it): Debian 12's own ROS 1 packages, about 120 with their dependencies.
+COEXPLORE_ROS=${COEXPLORE_ROS:-OFF}
+if [ "$COEXPLORE_ROS" = ON ]; then
+  PACKAGES+=(libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libtrajectory-msgs-dev libvisualization-msgs-dev
+    libstd-srvs-dev libtf2-ros-dev librosbag-storage-dev python3-roslaunch)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -22,5 +29,5 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 BUILD_TYPE=${BUILD_TYPE:-Release}
-cmake -S . -B build -DCMAKE_BUILD_TYPE="$BUILD_TYPE" >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DCOEXPLORE_ROS="$COEXPLORE_ROS" >/dev/null
 cmake --build build -j"$(nproc)"

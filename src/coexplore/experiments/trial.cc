@@ -147,8 +147,7 @@ void TrialRun::human_view() {
 // A seeded start in the 4 x 4 m box, clear of the true geometry and seen by
 // the human (so it is known free space, never inside an obstacle).
 void TrialRun::place_robot() {
-  const double radius = config_.planner.collision.robot_radius;
-  const Eigen::Vector3d start = sample_robot_start(world_, scene_, radius + config_.start_clearance, mix(seed_, 1));
+  const Eigen::Vector3d start = trial_start_position(world_, scene_, seed_, config_);
   const OccupancyGrid& map = explorer_.map();
   if (map.state(map.geometry().linear(map.geometry().cell_of(start))) == CellState::kOccupied) {
     throw std::runtime_error(fmt::format("world '{}': the drawn start lies in an occupied cell", world_.name));
@@ -273,6 +272,11 @@ TrialOutcome run_trial(const World& world, const std::string& objective_name, ui
   config.validate();
   world.validate();
   return TrialRun(world, objective_name, seed, config).run();
+}
+
+Eigen::Vector3d trial_start_position(const World& world, const RayScene& scene, uint64_t seed,
+                                     const TrialConfig& config) {
+  return sample_robot_start(world, scene, config.planner.collision.robot_radius + config.start_clearance, mix(seed, 1));
 }
 
 void write_trial_outputs(const TrialOutcome& outcome, const std::filesystem::path& dir) {

@@ -60,6 +60,12 @@ struct TrialOutcome {
 TrialOutcome run_trial(const World& world, const std::string& objective, uint64_t seed,
                        const TrialConfig& config);
 
+/// The robot's start position run_trial draws for `seed` (sample_robot_start
+/// with the robot radius plus start_clearance, on the trial's start stream),
+/// for a simulator that runs the same trial outside run_trial.
+Eigen::Vector3d trial_start_position(const World& world, const RayScene& scene, uint64_t seed,
+                                     const TrialConfig& config);
+
 /// Writes dir/timeseries.csv, map.bt, map.ply (occupied cell centres) and
 /// trajectory.ply, each atomically. summary.json is left to the caller (it
 /// marks the trial finished).

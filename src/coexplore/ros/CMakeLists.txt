@@ -1,0 +1,60 @@
+# The ROS 1 layer (COEXPLORE_ROS): a thin client of the engine. Debian 12's
+# ROS 1 packages (scripts/setup.sh installs them when COEXPLORE_ROS=ON).
+#   coexplore_ros_core: the live driver and the lockstep simulator, no ROS in them;
+#   coexplore_ros:      the message conversions and the bag reader;
+#   coexplore_node, coexplore_sim_node: the nodes (the wiring only).
+# Not exported with the layers: a consumer of the installed package needs no ROS.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(COEXPLORE_ROS1 REQUIRED IMPORTED_TARGET roscpp tf2_ros message_filters roslz4)
+find_library(COEXPLORE_ROSBAG_STORAGE rosbag_storage REQUIRED)
+find_library(COEXPLORE_CLASS_LOADER class_loader REQUIRED)
+find_library(COEXPLORE_CONSOLE_BRIDGE console_bridge REQUIRED)
+
+add_library(coexplore_ros_core STATIC live_explorer.cc lockstep_sim.cc)
+target_include_directories(coexplore_ros_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(coexplore_ros_core PRIVATE -Wall -Wextra -ffp-contract=off)
+target_link_libraries(coexplore_ros_core PUBLIC coexplore_experiments coexplore_engine)
+
+add_library(coexplore_ros STATIC image_conversions.cc plan_conversions.cc bag_frames.cc)
+target_compile_options(coexplore_ros PRIVATE -Wall -Wextra -ffp-contract=off)
+target_link_libraries(coexplore_ros PUBLIC coexplore_ros_core PkgConfig::COEXPLORE_ROS1
+  ${COEXPLORE_ROSBAG_STORAGE} ${COEXPLORE_CLASS_LOADER} ${COEXPLORE_CONSOLE_BRIDGE})
+
+# The nodes are built into a ROS package folder in the build tree, so that
+# roslaunch finds them with ROS_PACKAGE_PATH=<build>/ros_package.
+set(COEXPLORE_ROS_PACKAGE ${PROJECT_BINARY_DIR}/ros_package/coexplore)
+foreach(node explorer sim)
+  set(target coexplore_node)
+  if(node STREQUAL "sim")
+    set(target coexplore_sim_node)
+  endif()
+  add_executable(${target} ${node}_node.cc)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  target_link_libraries(${target} PRIVATE coexplore_ros)
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${COEXPLORE_ROS_PACKAGE}/lib)
+endforeach()
+file(MAKE_DIRECTORY ${COEXPLORE_ROS_PACKAGE})
+foreach(item package.xml launch config rviz)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${item} ${COEXPLORE_ROS_PACKAGE}/${item} SYMBOLIC)
+endforeach()
+
+# Installed as a ROS package: <prefix>/share/coexplore/{package.xml, launch,
+# config, rviz} and the nodes in <prefix>/lib/coexplore (catkin's layout).
+install(TARGETS coexplore_node coexplore_sim_node RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/coexplore)
+install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/coexplore)
+install(DIRECTORY launch config rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/coexplore)
+
+if(COEXPLORE_BUILD_TESTS)
+  add_executable(coexplore_ros_test test/conversions_test.cc test/live_explorer_test.cc test/lockstep_sim_test.cc
+                                    test/bag_frames_test.cc)
+  target_compile_options(coexplore_ros_test PRIVATE -Wall -Wextra)
+  target_compile_definitions(coexplore_ros_test PRIVATE COEXPLORE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(coexplore_ros_test PRIVATE coexplore_ros GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(coexplore_ros_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ros)
+  # Both nodes under their own master on a free port, against `coexplore trial`.
+  add_test(NAME ros_sim_in_the_loop
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/sim_in_the_loop_test.py
+                   --package-path ${PROJECT_BINARY_DIR}/ros_package --cli $<TARGET_FILE:coexplore_cli>
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/sim_in_the_loop)
+  set_tests_properties(ros_sim_in_the_loop PROPERTIES LABELS ros TIMEOUT 900)
+endif()

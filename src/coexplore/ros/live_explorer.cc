@@ -1,0 +1,179 @@
+#include "coexplore/ros/live_explorer.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace coexplore {
+namespace {
+
+// Stream times are compared with this slack: stamps come as whole
+// nanoseconds, so t = k / rate is off by up to a nanosecond.
+constexpr double kTimeSlack = 1e-6;
+// A robot frame is fused once 3/4 of a mapping period has passed since the
+// last fused one: a 30 Hz camera is fused at 10 Hz, and jitter of a quarter
+// period never skips a frame of a camera at the mapping rate.
+constexpr double kMinFrameSpacing = 0.75;
+
+}  // namespace
+
+std::vector<Eigen::Vector3f> occupied_cell_centres(const OccupancyGrid& grid) {
+  std::vector<Eigen::Vector3f> out;
+  for (int64_t i = 0; i < grid.num_cells(); ++i)
+    if (grid.state(i) == CellState::kOccupied) out.push_back(grid.geometry().center(i).cast<float>());
+  return out;
+}
+
+std::vector<Eigen::Vector3f> roi_cell_centres(const OccupancyGrid& grid) {
+  std::vector<Eigen::Vector3f> out;
+  for (int64_t i = 0; i < grid.num_cells(); ++i)
+    if (grid.roi(i)) out.push_back(grid.geometry().center(i).cast<float>());
+  return out;
+}
+
+void LiveOptions::validate() const {
+  if (!(tracking_tolerance_m >= 0 && std::isfinite(tracking_tolerance_m))) {
+    throw std::invalid_argument(fmt::format("tracking_tolerance must be >= 0 m, got {}", tracking_tolerance_m));
+  }
+  if (!(stats_period_s >= 0 && std::isfinite(stats_period_s))) {
+    throw std::invalid_argument(fmt::format("stats period must be >= 0 s, got {}", stats_period_s));
+  }
+}
+
+LiveExplorer::LiveExplorer(const ExplorerConfig& config, std::string_view objective, LiveOptions options)
+    : explorer_(config, objective), options_((options.validate(), options)) {}
+
+FrameResult LiveExplorer::human_view(const DepthFrame& f) {
+  FrameResult r;
+  try {
+    r.report = explorer_.add_human_view(f.t, f.world_from_camera, f.depth, f.camera);
+    ++counters_.human_fused;
+  } catch (const std::exception& e) {
+    r.fate = FrameFate::kRejected;
+    r.error = e.what();
+    ++counters_.rejected;
+  }
+  return r;
+}
+
+FrameResult LiveExplorer::robot_frame(const DepthFrame& f) {
+  FrameResult r;
+  const double spacing = kMinFrameSpacing * explorer_.config().planner.mapping_period();
+  if (robot_fused_t_ && f.t < *robot_fused_t_ + spacing && f.t >= *robot_fused_t_) {
+    r.fate = FrameFate::kSkipped;
+    ++counters_.robot_skipped;
+  } else {
+    try {
+      r.report = explorer_.add_robot_frame(f.t, f.world_from_camera, f.depth, f.camera);
+      robot_fused_t_ = f.t;
+      ++counters_.robot_fused;
+    } catch (const std::exception& e) {
+      r.fate = FrameFate::kRejected;
+      r.error = e.what();
+      ++counters_.rejected;
+    }
+  }
+  if (!robot_handled_t_ || f.t > *robot_handled_t_) robot_handled_t_ = f.t;
+  return r;
+}
+
+void LiveExplorer::frame_dropped(LiveStream stream, double t, DropReason reason) {
+  if (reason == DropReason::kBadMessage) ++counters_.bad_messages;
+  else if (stream == LiveStream::kHuman) ++counters_.human_dropped_no_pose;
+  else ++counters_.robot_dropped_no_pose;
+  if (stream == LiveStream::kRobot && std::isfinite(t) && (!robot_handled_t_ || t > *robot_handled_t_)) {
+    robot_handled_t_ = t;
+  }
+}
+
+void LiveExplorer::odometry(double t, const RobotState& measured) {
+  if (!std::isfinite(t)) return;
+  if (pending_ || !next_plan_t_ || t >= *next_plan_t_ - kTimeSlack) pending_ = Pending{t, measured};
+}
+
+bool LiveExplorer::plan_ready() const {
+  if (!pending_ || explorer_.roi_views().empty()) return false;
+  if (!explorer_.committed()) return true;  // the first plan needs only the human's view
+  const double needed = pending_->t - explorer_.config().planner.mapping_period();
+  return robot_handled_t_ && *robot_handled_t_ >= needed - kTimeSlack;
+}
+
+RobotState LiveExplorer::planning_state(double t, const RobotState& measured, bool& from_odometry) const {
+  from_odometry = false;
+  if (explorer_.committed()) {
+    const RobotState reference = explorer_.reference_state(t);
+    if ((reference.position - measured.position).norm() <= options_.tracking_tolerance_m) return reference;
+  }
+  from_odometry = true;
+  RobotState s = measured;
+  s.a_x = s.a_z = s.yaw_accel = 0.0;
+  return s;
+}
+
+std::optional<Plan> LiveExplorer::plan_if_due(bool force) {
+  if (!pending_ || explorer_.roi_views().empty()) return std::nullopt;
+  const bool ready = plan_ready();
+  if (!ready && !force) return std::nullopt;
+  const Pending p = *pending_;
+  pending_.reset();
+  bool from_odometry = false;
+  const RobotState state = planning_state(p.t, p.measured, from_odometry);
+  Plan plan = explorer_.plan(p.t, state);
+  next_plan_t_ = p.t + explorer_.config().planner.planning_period();
+  ++counters_.plans;
+  if (!ready) ++counters_.plans_on_stale_map;
+  if (from_odometry) ++counters_.plans_from_odometry;
+  last_plan_ = {{"t", plan.t},
+                {"outcome", to_string(plan.outcome())},
+                {"library_index", plan.library_index},
+                {"score", std::isfinite(plan.score()) ? nlohmann::json(plan.score()) : nlohmann::json(nullptr)},
+                {"plan_ms", plan.planning_ms()}};
+  return plan;
+}
+
+nlohmann::json LiveExplorer::counters_json() const {
+  const Counters& c = counters_;
+  return {{"human_fused", c.human_fused},
+          {"robot_fused", c.robot_fused},
+          {"robot_skipped_rate", c.robot_skipped},
+          {"rejected", c.rejected},
+          {"bad_messages", c.bad_messages},
+          {"human_dropped_no_pose", c.human_dropped_no_pose},
+          {"robot_dropped_no_pose", c.robot_dropped_no_pose},
+          {"plans", c.plans},
+          {"plans_on_stale_map", c.plans_on_stale_map},
+          {"plans_from_odometry", c.plans_from_odometry}};
+}
+
+nlohmann::json LiveExplorer::stats_json(double t) const {
+  nlohmann::json j = explorer_.stats();
+  j["t"] = t;
+  j["live"] = counters_json();
+  j["last_plan"] = last_plan_;
+  return j;
+}
+
+std::optional<nlohmann::json> LiveExplorer::stats_if_due(double t) {
+  if (last_stats_t_ && t < *last_stats_t_ + options_.stats_period_s - kTimeSlack && t >= *last_stats_t_) {
+    return std::nullopt;
+  }
+  last_stats_t_ = t;
+  return stats_json(t);
+}
+
+void LiveExplorer::save(const std::filesystem::path& dir) const {
+  explorer_.save(dir, {{"live", counters_json()}, {"last_plan", last_plan_}});
+}
+
+void LiveExplorer::reset() {
+  explorer_.reset();
+  counters_ = {};
+  robot_handled_t_.reset();
+  robot_fused_t_.reset();
+  next_plan_t_.reset();
+  last_stats_t_.reset();
+  pending_.reset();
+  last_plan_ = nullptr;
+}
+
+}  // namespace coexplore

@@ -1,0 +1,147 @@
+#include "coexplore/ros/live_explorer.h"
+
+#include <gtest/gtest.h>
+
+#include "coexplore/ros/lockstep_sim.h"
+#include "coexplore/ros/test/ros_test_util.h"
+
+namespace coexplore {
+namespace {
+
+class LiveExplorerTest : public ::testing::Test {
+ protected:
+  LiveExplorerTest() : sim_(make_builtin_world("two_walls"), testing::sim_config(), {}) {}
+
+  DepthFrame robot_at(double t) {
+    DepthFrame f = sim_.robot_frame(0);
+    f.t = t;
+    return f;
+  }
+  int64_t counter(const LiveExplorer& live, const char* key) { return live.stats_json(0)["live"][key].get<int64_t>(); }
+
+  LockstepSim sim_;
+  LiveExplorer live_{testing::sim_config(), "oavi"};
+};
+
+TEST_F(LiveExplorerTest, FirstPlanWaitsForTheHumanView) {
+  live_.odometry(0.0, sim_.state());
+  EXPECT_TRUE(live_.plan_pending());
+  EXPECT_FALSE(live_.plan_ready());
+  EXPECT_FALSE(live_.plan_if_due());
+  EXPECT_FALSE(live_.plan_if_due(/*force=*/true));  // not even forced: the engine needs a view
+  EXPECT_EQ(live_.human_view(sim_.human_view()).fate, FrameFate::kFused);
+  const std::optional<Plan> plan = live_.plan_if_due();
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(plan->t, 0.0);
+  EXPECT_FALSE(live_.plan_pending());
+}
+
+TEST_F(LiveExplorerTest, NextPlanWaitsForTheRobotStreamUpToOnePeriodBefore) {
+  live_.human_view(sim_.human_view());
+  live_.odometry(0.0, sim_.state());
+  ASSERT_TRUE(live_.plan_if_due());
+  live_.odometry(0.5, sim_.state());  // between planning times: no plan
+  EXPECT_FALSE(live_.plan_pending());
+  const RobotState at1 = live_.explorer().reference_state(1.0);
+  live_.odometry(1.0, at1);
+  EXPECT_TRUE(live_.plan_pending());
+  for (int k = 0; k < 9; ++k) {
+    EXPECT_EQ(live_.robot_frame(robot_at(0.1 * k)).fate, FrameFate::kFused) << k;
+    EXPECT_FALSE(live_.plan_if_due()) << k;
+  }
+  live_.robot_frame(robot_at(0.9));
+  const std::optional<Plan> plan = live_.plan_if_due();
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(plan->t, 1.0);
+  EXPECT_EQ(counter(live_, "plans_on_stale_map"), 0);
+  EXPECT_EQ(counter(live_, "plans_from_odometry"), 1);  // the first plan only: the robot tracks the reference
+}
+
+TEST_F(LiveExplorerTest, ForcedPlanIsCountedAsStale) {
+  live_.human_view(sim_.human_view());
+  live_.odometry(0.0, sim_.state());
+  ASSERT_TRUE(live_.plan_if_due());
+  live_.odometry(1.0, live_.explorer().reference_state(1.0));
+  EXPECT_FALSE(live_.plan_if_due());
+  ASSERT_TRUE(live_.plan_if_due(/*force=*/true));
+  EXPECT_EQ(counter(live_, "plans_on_stale_map"), 1);
+}
+
+TEST_F(LiveExplorerTest, AFasterCameraIsFusedAtTheMappingRate) {
+  live_.human_view(sim_.human_view());
+  int fused = 0;
+  for (int k = 0; k <= 30; ++k) fused += live_.robot_frame(robot_at(k / 30.0)).fate == FrameFate::kFused;
+  EXPECT_EQ(fused, 11);  // 0, 0.1, ..., 1.0 s
+  EXPECT_EQ(counter(live_, "robot_skipped_rate"), 20);
+  EXPECT_EQ(live_.explorer().stats()["robot_frames"]["frames"], 11);
+}
+
+TEST_F(LiveExplorerTest, DroppedFramesAreCountedAndStillAdvanceTheRobotStream) {
+  live_.human_view(sim_.human_view());
+  live_.odometry(0.0, sim_.state());
+  ASSERT_TRUE(live_.plan_if_due());
+  live_.odometry(1.0, live_.explorer().reference_state(1.0));
+  live_.frame_dropped(LiveStream::kRobot, 0.9, DropReason::kNoPose);
+  live_.frame_dropped(LiveStream::kHuman, 0.9, DropReason::kNoPose);
+  live_.frame_dropped(LiveStream::kRobot, 0.9, DropReason::kBadMessage);
+  EXPECT_TRUE(live_.plan_ready());
+  EXPECT_EQ(counter(live_, "robot_dropped_no_pose"), 1);
+  EXPECT_EQ(counter(live_, "human_dropped_no_pose"), 1);
+  EXPECT_EQ(counter(live_, "bad_messages"), 1);
+}
+
+TEST_F(LiveExplorerTest, PlansFromTheOdometryWhenTheRobotLeftTheReference) {
+  live_.human_view(sim_.human_view());
+  live_.odometry(0.0, sim_.state());
+  ASSERT_TRUE(live_.plan_if_due());
+  RobotState off = live_.explorer().reference_state(1.0);
+  off.position.x() += 0.5;  // beyond the 0.3 m tracking tolerance
+  off.a_x = 3.0;            // not measured: dropped
+  live_.odometry(1.0, off);
+  live_.robot_frame(robot_at(0.9));
+  const std::optional<Plan> plan = live_.plan_if_due();
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(counter(live_, "plans_from_odometry"), 2);
+  EXPECT_EQ(plan->trajectory.front().position, off.position);
+}
+
+TEST_F(LiveExplorerTest, StatsAtMostOncePerPeriodAndTheyCarryTheTime) {
+  live_.human_view(sim_.human_view());
+  const auto first = live_.stats_if_due(0.0);
+  ASSERT_TRUE(first);
+  EXPECT_EQ((*first)["t"], 0.0);
+  EXPECT_GT((*first)["roi_entropy_bits"].get<double>(), 0.0);
+  EXPECT_FALSE(live_.stats_if_due(0.5));
+  EXPECT_FALSE(live_.stats_if_due(0.9999));
+  EXPECT_TRUE(live_.stats_if_due(1.0));
+  EXPECT_TRUE(live_.stats_if_due(0.2));  // time went back (a restarted clock): publish again
+}
+
+TEST_F(LiveExplorerTest, ARejectedFrameSaysWhy) {
+  DepthFrame f = sim_.human_view();
+  f.world_from_camera.translation().z() = 50.0;  // above the 10 m box
+  const FrameResult r = live_.human_view(f);
+  EXPECT_EQ(r.fate, FrameFate::kRejected);
+  EXPECT_NE(r.error.find("outside the map"), std::string::npos) << r.error;
+  EXPECT_EQ(live_.robot_frame(robot_at(0.0)).fate, FrameFate::kRejected);  // no human view yet
+  EXPECT_EQ(counter(live_, "rejected"), 2);
+}
+
+TEST_F(LiveExplorerTest, ResetForgetsInputsAndCounters) {
+  live_.human_view(sim_.human_view());
+  live_.odometry(0.0, sim_.state());
+  ASSERT_TRUE(live_.plan_if_due());
+  live_.reset();
+  EXPECT_EQ(live_.explorer().roi_views().size(), 0u);
+  EXPECT_EQ(counter(live_, "plans"), 0);
+  live_.odometry(0.0, sim_.state());  // time may start again
+  EXPECT_TRUE(live_.plan_pending());
+}
+
+TEST(LiveOptions, RejectsNegativeSettings) {
+  EXPECT_THROW((LiveOptions{-1.0, 1.0}.validate()), std::invalid_argument);
+  EXPECT_THROW((LiveOptions{0.3, -1.0}.validate()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace coexplore
