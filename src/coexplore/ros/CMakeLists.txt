@@ -6,19 +6,32 @@
 # Not exported with the layers: a consumer of the installed package needs no ROS.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(COEXPLORE_ROS1 REQUIRED IMPORTED_TARGET roscpp tf2_ros message_filters roslz4)
+# rosbag_storage has no complete pkg-config file in Debian 12 (its pluginlib is
+# ROS 2's, each package's headers in a folder of its own).
 find_library(COEXPLORE_ROSBAG_STORAGE rosbag_storage REQUIRED)
-find_library(COEXPLORE_CLASS_LOADER class_loader REQUIRED)
 find_library(COEXPLORE_CONSOLE_BRIDGE console_bridge REQUIRED)
+set(COEXPLORE_ROSBAG_INCLUDES)
+foreach(pkg pluginlib class_loader ament_index_cpp rcpputils rcutils)
+  find_path(COEXPLORE_${pkg}_INCLUDE ${pkg} PATH_SUFFIXES ${pkg} NO_CACHE REQUIRED)
+  list(APPEND COEXPLORE_ROSBAG_INCLUDES ${COEXPLORE_${pkg}_INCLUDE})
+endforeach()
 
 add_library(coexplore_ros_core STATIC live_explorer.cc lockstep_sim.cc)
 target_include_directories(coexplore_ros_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(coexplore_ros_core PRIVATE -Wall -Wextra -ffp-contract=off)
 target_link_libraries(coexplore_ros_core PUBLIC coexplore_experiments coexplore_engine)
 
+include(cxx20_headers.cmake)
+find_path(COEXPLORE_ROS_INCLUDE_ROOT ros/serialization.h REQUIRED)
+set(COEXPLORE_ROS_CXX20_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/cxx20_include)
+coexplore_ros_cxx20_headers(${COEXPLORE_ROS_CXX20_INCLUDE} ${COEXPLORE_ROS_INCLUDE_ROOT})
+
 add_library(coexplore_ros STATIC image_conversions.cc plan_conversions.cc bag_frames.cc)
+target_include_directories(coexplore_ros BEFORE PUBLIC ${COEXPLORE_ROS_CXX20_INCLUDE})
 target_compile_options(coexplore_ros PRIVATE -Wall -Wextra -ffp-contract=off)
+target_include_directories(coexplore_ros SYSTEM PUBLIC ${COEXPLORE_ROSBAG_INCLUDES})
 target_link_libraries(coexplore_ros PUBLIC coexplore_ros_core PkgConfig::COEXPLORE_ROS1
-  ${COEXPLORE_ROSBAG_STORAGE} ${COEXPLORE_CLASS_LOADER} ${COEXPLORE_CONSOLE_BRIDGE})
+  ${COEXPLORE_ROSBAG_STORAGE} ${COEXPLORE_CONSOLE_BRIDGE})
 
 # The nodes are built into a ROS package folder in the build tree, so that
 # roslaunch finds them with ROS_PACKAGE_PATH=<build>/ros_package.

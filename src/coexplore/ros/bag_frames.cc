@@ -84,7 +84,7 @@ BagReport for_each_bag_frame(const std::filesystem::path& path, const BagTopics&
     Eigen::Isometry3d pose;
     try {
       pose = isometry(tf.lookupTransform(topics.world_frame, image->header.frame_id, stamp).transform);
-    } catch (const tf2::TransformException&) {
+    } catch (const std::runtime_error&) {  // tf2::TransformException: no transform at that stamp
       ++report.dropped_no_pose;
       return;
     }

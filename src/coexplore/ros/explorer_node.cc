@@ -63,8 +63,8 @@ class ExplorerNode {
     const auto queue = static_cast<uint32_t>(param(pnh, "queue_size", 50));
     human_ = std::make_unique<CameraStream>(nh_, "human", queue);
     robot_ = std::make_unique<CameraStream>(nh_, "robot", queue);
-    human_->sync.registerCallback(boost::bind(&ExplorerNode::on_human, this, _1, _2));
-    robot_->sync.registerCallback(boost::bind(&ExplorerNode::on_robot, this, _1, _2));
+    human_->sync.registerCallback(boost::bind(&ExplorerNode::on_human, this, boost::placeholders::_1, boost::placeholders::_2));
+    robot_->sync.registerCallback(boost::bind(&ExplorerNode::on_robot, this, boost::placeholders::_1, boost::placeholders::_2));
     odometry_ = nh_.subscribe("robot/odometry", queue, &ExplorerNode::on_odometry, this);
     plan_pub_ = nh_.advertise<nav_msgs::Path>("plan", 5);
     trajectory_pub_ = nh_.advertise<trajectory_msgs::MultiDOFJointTrajectory>("plan_trajectory", queue);

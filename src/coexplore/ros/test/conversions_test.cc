@@ -139,7 +139,7 @@ TEST(PoseConversion, TransformRoundTripAndNormalisation) {
   for (int i = 0; i < 50; ++i) {
     Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
     p.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
-    p.translation() = {10 * u(rng), 10 * u(rng), 10 * u(rng)};
+    p.translation() = Eigen::Vector3d(10 * u(rng), 10 * u(rng), 10 * u(rng));
     const Eigen::Isometry3d back = isometry(transform(p));
     EXPECT_LT((back.matrix() - p.matrix()).cwiseAbs().maxCoeff(), 1e-14);
   }
@@ -252,7 +252,9 @@ TEST_F(PlanConversion, CandidateMarkersColourByScoreAndGreyOutInfeasibleOnes) {
     const CandidateEvaluation& c = r.candidates[i];
     EXPECT_EQ(m.type, visualization_msgs::Marker::LINE_STRIP);
     EXPECT_GE(m.points.size(), 2u);
-    if (!c.feasible()) EXPECT_EQ(m.color.r, m.color.b) << i;
+    if (!c.feasible()) {
+      EXPECT_EQ(m.color.r, m.color.b) << i;
+    }
     if (c.feasible() && c.scored() && (best < 0 || c.score > r.candidates[best].score)) best = static_cast<int>(i);
     EXPECT_EQ(m.scale.x > 0.05, static_cast<int>(i) == r.chosen) << i;
   }

@@ -1,0 +1,42 @@
+# coexplore_ros_cxx20_headers(OUT_DIR INCLUDE_ROOT): copies every ROS 1 header
+# under INCLUDE_ROOT that names `ContainerAllocator::template rebind<` (removed
+# from std::allocator in C++20) into OUT_DIR with the phrase replaced by
+# ros_rebind.h's equivalent, so that the layer builds as C++20 like the rest.
+# The copies come first on the include path; types and layouts are unchanged.
+function(coexplore_ros_cxx20_headers out_dir include_root)
+  set(phrase "ContainerAllocator::template rebind<")
+  file(GLOB headers ${include_root}/*_msgs/*.h ${include_root}/*_srvs/*.h ${include_root}/ros/*.h
+                    ${include_root}/roscpp/*.h)
+  set(count 0)
+  foreach(header ${headers})
+    file(READ ${header} text)
+    string(FIND "${text}" "${phrase}" at)
+    if(at EQUAL -1)
+      continue()
+    endif()
+    string(REPLACE "${phrase}" "::coexplore_rebind<ContainerAllocator>::template rebind<" text "${text}")
+    file(RELATIVE_PATH rel ${include_root} ${header})
+    # A quoted include of a sibling must still find it from the copy's folder.
+    get_filename_component(dir ${header} DIRECTORY)
+    file(RELATIVE_PATH dir_rel ${include_root} ${dir})
+    string(REGEX MATCHALL "#include \"[^\"/]+\"" siblings "${text}")
+    foreach(line ${siblings})
+      string(REGEX REPLACE "#include \"([^\"/]+)\"" "\\1" name "${line}")
+      if(EXISTS ${dir}/${name})
+        string(REPLACE "${line}" "#include <${dir_rel}/${name}>" text "${text}")
+      endif()
+    endforeach()
+    set(copy ${out_dir}/${rel})
+    set(new "#include \"coexplore/ros/ros_rebind.h\"  // generated from ${header}\n${text}")
+    if(EXISTS ${copy})
+      file(READ ${copy} old)
+    else()
+      set(old "")
+    endif()
+    if(NOT old STREQUAL new)
+      file(WRITE ${copy} "${new}")
+    endif()
+    math(EXPR count "${count} + 1")
+  endforeach()
+  message(STATUS "coexplore ROS layer: ${count} ROS headers adapted to C++20 in ${out_dir}")
+endfunction()
