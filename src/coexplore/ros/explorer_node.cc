@@ -151,9 +151,11 @@ class ExplorerNode {
   }
 
   void on_robot(const ImagePtr& image, const InfoPtr& info) {
+    last_robot_frame_ = ros::WallTime::now();
     const std::optional<DepthFrame> f = frame(*robot_, LiveStream::kRobot, image, info);
     if (f) report(live_.robot_frame(*f), "robot", f->t);
     if (f) publish_stats(f->t);
+    last_robot_frame_ = ros::WallTime::now();
     try_plan(false);
   }
 
@@ -167,9 +169,15 @@ class ExplorerNode {
     try_plan(false);
   }
 
+  // A due plan waits for the robot stream; once no robot frame has come for
+  // map_wait (wall time: the camera stopped), it plans on the map it has. A
+  // backlog of frames being fused never counts as a stop.
   void on_wait_timer(const ros::WallTimerEvent&) {
     if (!live_.plan_pending()) return;
-    if (ros::WallTime::now() - pending_since_ >= ros::WallDuration(map_wait_)) try_plan(true);
+    const ros::WallTime now = ros::WallTime::now();
+    if (now - pending_since_ >= ros::WallDuration(map_wait_) && now - last_robot_frame_ >= ros::WallDuration(map_wait_)) {
+      try_plan(true);
+    }
   }
 
   void try_plan(bool force) {
@@ -236,7 +244,7 @@ class ExplorerNode {
   ros::Publisher plan_pub_, trajectory_pub_, candidates_pub_, occupied_pub_, roi_pub_, stats_pub_;
   ros::ServiceServer save_srv_, reset_srv_;
   ros::WallTimer wait_timer_;
-  ros::WallTime pending_since_;
+  ros::WallTime pending_since_, last_robot_frame_;
 };
 
 }  // namespace

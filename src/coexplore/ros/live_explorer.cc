@@ -154,9 +154,12 @@ nlohmann::json LiveExplorer::stats_json(double t) const {
 }
 
 std::optional<nlohmann::json> LiveExplorer::stats_if_due(double t) {
-  if (last_stats_t_ && t < *last_stats_t_ + options_.stats_period_s - kTimeSlack && t >= *last_stats_t_) {
-    return std::nullopt;
-  }
+  // Periods are counted from t = 0, so that a late frame (t a little before
+  // the last stats) never shifts them; a clock that went back by more than a
+  // period (a restarted simulation) starts them again.
+  const double period = options_.stats_period_s;
+  const auto bin = [&](double x) { return period > 0 ? std::floor(x / period + kTimeSlack) : x; };
+  if (last_stats_t_ && bin(t) <= bin(*last_stats_t_) && t >= *last_stats_t_ - period) return std::nullopt;
   last_stats_t_ = t;
   return stats_json(t);
 }

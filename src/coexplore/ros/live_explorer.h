@@ -101,8 +101,9 @@ class LiveExplorer {
   /// throws (a bad state); the pending plan is dropped then.
   std::optional<Plan> plan_if_due(bool force = false);
 
-  /// The statistics (stats_json(t)) when a stats period has passed since the
-  /// last ones returned, else nullopt.
+  /// The statistics (stats_json(t)) when t is in a later stats period
+  /// (counted from t = 0) than the last ones returned, or more than a period
+  /// before them (a restarted clock); else nullopt.
   std::optional<nlohmann::json> stats_if_due(double t);
   /// Explorer::stats() plus "t", the driver's counters under "live" and the
   /// last plan under "last_plan".

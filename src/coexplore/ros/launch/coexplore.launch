@@ -7,6 +7,7 @@
   <arg name="world_frame" default="map"/>
   <arg name="depth_scale" default="0.001" doc="metres per unit of a 16UC1 depth image"/>
   <arg name="tf_timeout" default="0.5" doc="wall seconds a frame waits for its transform before it is dropped"/>
+  <arg name="map_wait" default="1.0" doc="wall seconds without a robot frame after which a due plan is made on the map as it is"/>
   <arg name="output_dir" default="coexplore_map" doc="where save_map writes map.bt, cells.ply and stats.json"/>
   <arg name="ns" default="coexplore"/>
   <group ns="$(arg ns)">
@@ -16,6 +17,7 @@
       <param name="world_frame" type="str" value="$(arg world_frame)"/>
       <param name="depth_scale" type="double" value="$(arg depth_scale)"/>
       <param name="tf_timeout" type="double" value="$(arg tf_timeout)"/>
+      <param name="map_wait" type="double" value="$(arg map_wait)"/>
       <param name="output_dir" type="str" value="$(arg output_dir)"/>
     </node>
   </group>

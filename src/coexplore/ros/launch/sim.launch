@@ -17,6 +17,10 @@
     <arg name="objective" value="$(arg objective)"/>
     <arg name="output_dir" value="$(arg output_dir)/map"/>
     <arg name="ns" value="$(arg ns)"/>
+    <!-- The simulator never stops its camera: wait for every frame and pose,
+         whatever the machine's load, so that the run stays in lockstep. -->
+    <arg name="map_wait" value="30"/>
+    <arg name="tf_timeout" value="10"/>
   </include>
   <group ns="$(arg ns)">
     <node pkg="coexplore" type="coexplore_sim_node" name="coexplore_sim_node" output="screen" required="true">

@@ -114,7 +114,10 @@ TEST_F(LiveExplorerTest, StatsAtMostOncePerPeriodAndTheyCarryTheTime) {
   EXPECT_FALSE(live_.stats_if_due(0.5));
   EXPECT_FALSE(live_.stats_if_due(0.9999));
   EXPECT_TRUE(live_.stats_if_due(1.0));
-  EXPECT_TRUE(live_.stats_if_due(0.2));  // time went back (a restarted clock): publish again
+  EXPECT_FALSE(live_.stats_if_due(0.9));  // a late frame: the periods do not shift
+  EXPECT_FALSE(live_.stats_if_due(1.9));
+  EXPECT_TRUE(live_.stats_if_due(2.05));
+  EXPECT_TRUE(live_.stats_if_due(0.2));  // time went back by more than a period (a restarted clock)
 }
 
 TEST_F(LiveExplorerTest, ARejectedFrameSaysWhy) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "coexplore/experiments/trial.h"
 #include "coexplore/ros/conversions.h"
@@ -85,9 +86,12 @@ TEST(LockstepSim, InProcessLoopEqualsTheTrial) {
   for (size_t k = 0; k < loop.trajectory.size(); ++k) worst = std::max(worst, double((loop.trajectory[k] - trial.trajectory[k]).norm()));
   EXPECT_LT(worst, 1e-4) << "positions differ by up to " << worst << " m";
   ASSERT_EQ(loop.roi_entropy.size(), trial.series.size());
+  double worst_entropy = 0;
   for (size_t s = 0; s < trial.series.size(); ++s) {
     EXPECT_NEAR(loop.roi_entropy[s], trial.series[s].roi_entropy, 5e-3 * trial.series[s].roi_entropy) << s;
+    worst_entropy = std::max(worst_entropy, std::fabs(loop.roi_entropy[s] - trial.series[s].roi_entropy) / trial.series[s].roi_entropy);
   }
+  std::printf("in-process loop vs trial: positions within %.3g m, ROI entropy within %.3g (relative)\n", worst, worst_entropy);
   EXPECT_EQ(loop.collisions, trial.summary.collisions);
   EXPECT_EQ(loop.collisions, 0);
   EXPECT_GT(loop.distance, 1.0);

@@ -161,7 +161,7 @@ def main():
         print(f"FAIL  the simulator wrote no {summary_path}")
         return 1
     ros = json.load(open(summary_path))
-    live = ros.get("extra", {}).get("live", {})
+    live = ros.get("live", {})
     steps = int(round(a.duration * 10))
     check(ros["collisions"] == 0, f"no collisions ({ros['collisions']})")
     check(ros["distance_m"] > 1.0, f"the robot moved ({ros['distance_m']:.2f} m)")
