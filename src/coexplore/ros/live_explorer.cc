@@ -31,6 +31,23 @@ std::vector<Eigen::Vector3f> roi_cell_centres(const OccupancyGrid& grid) {
   return out;
 }
 
+RobotState state_from_camera_pose(double t, const Eigen::Isometry3d& pose,
+                                  const std::optional<std::pair<double, Eigen::Isometry3d>>& earlier) {
+  const auto heading = [](const Eigen::Isometry3d& p) {
+    const Eigen::Vector3d z = p.linear().col(2);  // the optical axis
+    return std::atan2(z.y(), z.x());
+  };
+  RobotState s = RobotState::At(pose.translation(), heading(pose));
+  if (earlier && t > earlier->first) {
+    const double dt = t - earlier->first;
+    const Eigen::Vector3d v = (pose.translation() - earlier->second.translation()) / dt;
+    s.v_x = v.dot(Eigen::Vector3d(std::cos(s.yaw), std::sin(s.yaw), 0.0));
+    s.v_z = v.z();
+    s.yaw_rate = std::remainder(s.yaw - heading(earlier->second), 2.0 * M_PI) / dt;
+  }
+  return s;
+}
+
 void LiveOptions::validate() const {
   if (!(tracking_tolerance_m >= 0 && std::isfinite(tracking_tolerance_m))) {
     throw std::invalid_argument(fmt::format("tracking_tolerance must be >= 0 m, got {}", tracking_tolerance_m));
@@ -67,6 +84,7 @@ FrameResult LiveExplorer::robot_frame(const DepthFrame& f) {
       r.report = explorer_.add_robot_frame(f.t, f.world_from_camera, f.depth, f.camera);
       robot_fused_t_ = f.t;
       ++counters_.robot_fused;
+      frame_drives_plan(f);
     } catch (const std::exception& e) {
       r.fate = FrameFate::kRejected;
       r.error = e.what();
@@ -75,6 +93,16 @@ FrameResult LiveExplorer::robot_frame(const DepthFrame& f) {
   }
   if (!robot_handled_t_ || f.t > *robot_handled_t_) robot_handled_t_ = f.t;
   return r;
+}
+
+void LiveExplorer::frame_drives_plan(const DepthFrame& f) {
+  std::optional<std::pair<double, Eigen::Isometry3d>> earlier;
+  if (last_fused_) earlier.emplace(last_fused_->t, last_fused_->world_from_camera);
+  last_fused_.emplace(DepthFrame{f.t, f.world_from_camera, DepthImage{}, f.camera});
+  if (odometry_seen_) return;
+  if (pending_ || !next_plan_t_ || f.t >= *next_plan_t_ - kTimeSlack) {
+    pending_ = Pending{f.t, state_from_camera_pose(f.t, f.world_from_camera, earlier)};
+  }
 }
 
 void LiveExplorer::frame_dropped(LiveStream stream, double t, DropReason reason) {
@@ -88,6 +116,7 @@ void LiveExplorer::frame_dropped(LiveStream stream, double t, DropReason reason)
 
 void LiveExplorer::odometry(double t, const RobotState& measured) {
   if (!std::isfinite(t)) return;
+  odometry_seen_ = true;
   if (pending_ || !next_plan_t_ || t >= *next_plan_t_ - kTimeSlack) pending_ = Pending{t, measured};
 }
 
@@ -176,6 +205,8 @@ void LiveExplorer::reset() {
   next_plan_t_.reset();
   last_stats_t_.reset();
   pending_.reset();
+  odometry_seen_ = false;
+  last_fused_.reset();
   last_plan_ = nullptr;
 }
 

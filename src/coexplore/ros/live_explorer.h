@@ -68,6 +68,11 @@ enum class DropReason {
   kBadMessage,  ///< its messages could not be converted
 };
 
+/// The state of a robot whose camera looks along its body x axis, from the
+/// camera's pose at t (and at t0 < t for the velocity; none: at rest).
+RobotState state_from_camera_pose(double t, const Eigen::Isometry3d& world_from_camera,
+                                  const std::optional<std::pair<double, Eigen::Isometry3d>>& earlier);
+
 /// Centres of the grid's occupied cells, and of its ROI cells, in cell order.
 std::vector<Eigen::Vector3f> occupied_cell_centres(const OccupancyGrid& grid);
 std::vector<Eigen::Vector3f> roi_cell_centres(const OccupancyGrid& grid);
@@ -81,7 +86,11 @@ class LiveExplorer {
   /// A human view (marks the ROI and is fused).
   FrameResult human_view(const DepthFrame& frame);
   /// A robot depth frame: fused unless it follows the last fused one within
-  /// 3/4 of a mapping period (a camera faster than the mapping rate).
+  /// 3/4 of a mapping period (a camera faster than the mapping rate). Until
+  /// any odometry arrives, fused frames also drive the plans: one reaching the
+  /// next planning time makes a plan pending from the camera's pose (its
+  /// position, the heading of its optical axis, the velocity since the last
+  /// fused frame).
   FrameResult robot_frame(const DepthFrame& frame);
   /// A frame that never reached the engine: counted, and a robot frame still
   /// tells the planner that the stream has reached time t.
@@ -89,6 +98,7 @@ class LiveExplorer {
 
   /// The robot's measured state at time t. When t reaches the next planning
   /// time, a plan becomes pending (a newer state replaces a pending one).
+  /// From the first odometry on, only odometry makes plans pending.
   void odometry(double t, const RobotState& measured);
   /// True when a plan is pending.
   bool plan_pending() const { return pending_.has_value(); }
@@ -130,6 +140,9 @@ class LiveExplorer {
   LiveOptions options_;
   Counters counters_;
   std::optional<double> robot_handled_t_, robot_fused_t_, next_plan_t_, last_stats_t_;
+  bool odometry_seen_ = false;
+  std::optional<DepthFrame> last_fused_;  // pose and time only (no image), for the velocity
+  void frame_drives_plan(const DepthFrame& frame);
   struct Pending {
     double t;
     RobotState measured;

@@ -4,6 +4,7 @@
 
 #include "coexplore/ros/lockstep_sim.h"
 #include "coexplore/ros/test/ros_test_util.h"
+#include "coexplore/sensor/frames.h"
 
 namespace coexplore {
 namespace {
@@ -139,6 +140,34 @@ TEST_F(LiveExplorerTest, ResetForgetsInputsAndCounters) {
   EXPECT_EQ(counter(live_, "plans"), 0);
   live_.odometry(0.0, sim_.state());  // time may start again
   EXPECT_TRUE(live_.plan_pending());
+}
+
+TEST_F(LiveExplorerTest, WithoutOdometryTheRobotFramesDriveThePlans) {
+  live_.human_view(sim_.human_view());
+  int plans = 0;
+  for (int k = 0; k <= 25; ++k) {
+    ASSERT_EQ(live_.robot_frame(robot_at(k / 10.0)).fate, FrameFate::kFused);
+    if (const std::optional<Plan> p = live_.plan_if_due()) {
+      EXPECT_NEAR(p->t, 1.0 * plans, 1e-9);  // at the planning rate: 0, 1, 2 s
+      ++plans;
+    }
+  }
+  EXPECT_EQ(plans, 3);
+  live_.odometry(2.6, sim_.state());  // odometry from now on: frames no longer plan
+  live_.robot_frame(robot_at(3.0));
+  EXPECT_FALSE(live_.plan_pending());
+}
+
+TEST(StateFromCameraPose, HeadingOfTheOpticalAxisAndVelocityBetweenFrames) {
+  const Eigen::Isometry3d a = camera_pose_from_yaw({1, 2, 1.5}, 0.5), b = camera_pose_from_yaw({1.1, 2, 1.6}, 0.6);
+  const RobotState rest = state_from_camera_pose(0.0, a, std::nullopt);
+  EXPECT_NEAR(rest.yaw, 0.5, 1e-12);
+  EXPECT_EQ(rest.v_x, 0.0);
+  const RobotState s = state_from_camera_pose(1.0, b, std::make_pair(0.5, a));
+  EXPECT_NEAR(s.yaw, 0.6, 1e-12);
+  EXPECT_NEAR(s.v_x, 0.2 * std::cos(0.6), 1e-12);
+  EXPECT_NEAR(s.v_z, 0.2, 1e-12);
+  EXPECT_NEAR(s.yaw_rate, 0.2, 1e-12);
 }
 
 TEST(LiveOptions, RejectsNegativeSettings) {

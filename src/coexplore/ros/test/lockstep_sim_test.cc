@@ -79,8 +79,8 @@ TEST(LockstepSim, InProcessLoopEqualsTheTrial) {
   const double duration = 8.0;
   const StudyConfig study = testing::sim_study_config(dir, duration);
   const World world = make_builtin_world("two_walls");
-  const TrialOutcome trial = run_trial(world, "oavi", 3, study.trial);
-  const LoopRun loop = run_loop(testing::sim_config(), 3, duration);
+  const TrialOutcome trial = run_trial(world, "oavi", 0, study.trial);
+  const LoopRun loop = run_loop(testing::sim_config(), 0, duration);
   ASSERT_EQ(loop.trajectory.size(), trial.trajectory.size());
   double worst = 0;
   for (size_t k = 0; k < loop.trajectory.size(); ++k) worst = std::max(worst, double((loop.trajectory[k] - trial.trajectory[k]).norm()));
