@@ -12,7 +12,8 @@ target_link_libraries(coexplore_all INTERFACE ${COEXPLORE_LAYERS})
 install(TARGETS coexplore_all coexplore_octomap EXPORT coexploreTargets)
 
 # Headers keep their include paths: <prefix>/include/coexplore/<layer>/x.h.
-# Not the tests' helpers, nor the command's own headers (cli is no library).
+# Not the tests' helpers, the command's own headers (cli is no library) nor the
+# opt-in ROS layer's (its libraries are not installed).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/coexplore DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h"
         PATTERN test EXCLUDE PATTERN tools EXCLUDE PATTERN cli EXCLUDE PATTERN ros EXCLUDE)

@@ -98,27 +98,21 @@ BagReport for_each_bag_frame(const std::filesystem::path& path, const BagTopics&
     ++(p.stream == LiveStream::kHuman ? report.human : report.robot);
     visit(p.stream, *frame);
   };
+  // A message of one half of a pair: kept by stamp, emitted with its partner.
+  auto add = [&](auto msg, auto& mine, const auto& partners, Pairing& p) {
+    if (!msg) {
+      ++report.bad;
+      return;
+    }
+    mine[msg->header.stamp] = msg;
+    if (partners.count(msg->header.stamp)) emit(p, msg->header.stamp);
+    bound(mine, report.unmatched);
+  };
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(wanted))) {
     if (const auto it = image_topics.find(m.getTopic()); it != image_topics.end()) {
-      const auto image = m.instantiate<sensor_msgs::Image>();
-      if (!image) {
-        ++report.bad;
-        continue;
-      }
-      Pairing& p = *it->second;
-      p.images[image->header.stamp] = image;
-      if (p.infos.count(image->header.stamp)) emit(p, image->header.stamp);
-      bound(p.images, report.unmatched);
+      add(m.instantiate<sensor_msgs::Image>(), it->second->images, it->second->infos, *it->second);
     } else if (const auto jt = info_topics.find(m.getTopic()); jt != info_topics.end()) {
-      const auto info = m.instantiate<sensor_msgs::CameraInfo>();
-      if (!info) {
-        ++report.bad;
-        continue;
-      }
-      Pairing& p = *jt->second;
-      p.infos[info->header.stamp] = info;
-      if (p.images.count(info->header.stamp)) emit(p, info->header.stamp);
-      bound(p.infos, report.unmatched);
+      add(m.instantiate<sensor_msgs::CameraInfo>(), jt->second->infos, jt->second->images, *jt->second);
     }
   }
   report.unmatched += static_cast<int64_t>(human.images.size() + human.infos.size() + robot.images.size() +

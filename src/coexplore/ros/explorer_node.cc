@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "coexplore/ros/conversions.h"
+#include "coexplore/ros/node_params.h"
 #include "coexplore/ros/live_explorer.h"
 
 namespace coexplore::ros1 {
@@ -23,16 +24,6 @@ namespace {
 using ImagePtr = sensor_msgs::ImageConstPtr;
 using InfoPtr = sensor_msgs::CameraInfoConstPtr;
 using Sync = message_filters::TimeSynchronizer<sensor_msgs::Image, sensor_msgs::CameraInfo>;
-
-// A required or optional private parameter; a wrong type is an error.
-template <typename T>
-T param(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) {
-  T value = fallback;
-  if (pnh.hasParam(name) && !pnh.getParam(name, value)) {
-    throw std::invalid_argument(pnh.resolveName(name) + ": wrong type");
-  }
-  return value;
-}
 
 // One camera stream: an Image and CameraInfo pair matched by stamp.
 struct CameraStream {
@@ -53,14 +44,16 @@ class ExplorerNode {
         depth_scale_(param(pnh, "depth_scale", 0.001)),
         tf_timeout_(param(pnh, "tf_timeout", 0.5)),
         map_wait_(param(pnh, "map_wait", 1.0)),
-        live_(load(pnh), param<std::string>(pnh, "objective", "oavi"),
+        live_(config_param(pnh), param<std::string>(pnh, "objective", "oavi"),
               LiveOptions{param(pnh, "tracking_tolerance", 0.3), 1.0}),
         tf_(ros::Duration(30.0)),
         listener_(tf_) {
     if (!(tf_timeout_ >= 0) || !(map_wait_ >= 0)) {
       throw std::invalid_argument("~tf_timeout and ~map_wait must be >= 0 s");
     }
-    const auto queue = static_cast<uint32_t>(param(pnh, "queue_size", 50));
+    const int queue_size = param(pnh, "queue_size", 50);
+    if (queue_size < 1) throw std::invalid_argument(pnh.resolveName("queue_size") + " must be >= 1");
+    const auto queue = static_cast<uint32_t>(queue_size);
     human_ = std::make_unique<CameraStream>(nh_, "human", queue);
     robot_ = std::make_unique<CameraStream>(nh_, "robot", queue);
     human_->sync.registerCallback(boost::bind(&ExplorerNode::on_human, this, boost::placeholders::_1, boost::placeholders::_2));
@@ -82,12 +75,6 @@ class ExplorerNode {
   }
 
  private:
-  static ExplorerConfig load(const ros::NodeHandle& pnh) {
-    const std::string path = param<std::string>(pnh, "config", "");
-    if (path.empty()) throw std::invalid_argument(pnh.resolveName("config") + " is not set (the YAML config file)");
-    return load_explorer_config(path);
-  }
-
   // world <- frame at the image's stamp, waiting up to tf_timeout of wall time
   // (simulated time may stand still while the simulator waits for us).
   std::optional<Eigen::Isometry3d> lookup(const std::string& frame, const ros::Time& t) {

@@ -15,16 +15,10 @@ namespace {
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
 
-geometry_msgs::Point point(const Eigen::Vector3d& p) {
-  geometry_msgs::Point m;
-  m.x = p.x();
-  m.y = p.y();
-  m.z = p.z();
-  return m;
-}
-
-geometry_msgs::Vector3 vector3(const Eigen::Vector3d& v) {
-  geometry_msgs::Vector3 m;
+// A geometry_msgs Point or Vector3 of v.
+template <typename Msg>
+Msg xyz(const Eigen::Vector3d& v) {
+  Msg m;
   m.x = v.x();
   m.y = v.y();
   m.z = v.z();
@@ -54,7 +48,7 @@ nav_msgs::Path path_from_plan(const Plan& plan, const std::string& frame) {
     geometry_msgs::PoseStamped pose;
     pose.header.stamp = stamp(s.t);
     pose.header.frame_id = frame;
-    pose.pose.position = point(s.position);
+    pose.pose.position = xyz<geometry_msgs::Point>(s.position);
     pose.pose.orientation = quaternion_of_yaw(s.yaw);
     path.poses.push_back(pose);
   }
@@ -73,13 +67,13 @@ trajectory_msgs::MultiDOFJointTrajectory trajectory_from_plan(const Plan& plan, 
     const RobotState full = plan.chosen().state_at(s.t - plan.t);
     trajectory_msgs::MultiDOFJointTrajectoryPoint pt;
     geometry_msgs::Transform tf;
-    tf.translation = vector3(s.position);
+    tf.translation = xyz<geometry_msgs::Vector3>(s.position);
     tf.rotation = quaternion_of_yaw(s.yaw);
     pt.transforms = {tf};
     geometry_msgs::Twist v, a;
-    v.linear = vector3(s.velocity);
+    v.linear = xyz<geometry_msgs::Vector3>(s.velocity);
     v.angular.z = full.yaw_rate;
-    a.linear = vector3(full.world_acceleration());
+    a.linear = xyz<geometry_msgs::Vector3>(full.world_acceleration());
     a.angular.z = full.yaw_accel;
     pt.velocities = {v};
     pt.accelerations = {a};
@@ -159,7 +153,7 @@ visualization_msgs::MarkerArray candidate_markers(const PlanResult& result, cons
     } else {
       m.color = colour(1.0f, 1.0f, 1.0f, 0.8f);  // feasible, not scored (a fallback that was not needed)
     }
-    for (const Eigen::Vector3d& p : c.primitive.sample_positions(kMarkerSpacing)) m.points.push_back(point(p));
+    for (const Eigen::Vector3d& p : c.primitive.sample_positions(kMarkerSpacing)) m.points.push_back(xyz<geometry_msgs::Point>(p));
     array.markers.push_back(std::move(m));
   }
   return array;

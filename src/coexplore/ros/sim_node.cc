@@ -15,20 +15,12 @@
 #include <mutex>
 
 #include "coexplore/ros/conversions.h"
+#include "coexplore/ros/node_params.h"
 #include "coexplore/ros/lockstep_sim.h"
 #include "coexplore/sensor/frames.h"
 
 namespace coexplore::ros1 {
 namespace {
-
-template <typename T>
-T param(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) {
-  T value = fallback;
-  if (pnh.hasParam(name) && !pnh.getParam(name, value)) {
-    throw std::invalid_argument(pnh.resolveName(name) + ": wrong type");
-  }
-  return value;
-}
 
 geometry_msgs::TransformStamped stamped(const Eigen::Isometry3d& pose, const ros::Time& t, const std::string& parent,
                                         const std::string& child) {
@@ -54,7 +46,7 @@ class SimNode {
         answer_timeout_(param(pnh, "answer_timeout", 30.0)),
         ready_timeout_(param(pnh, "ready_timeout", 60.0)),
         save_map_(param(pnh, "save_map", true)),
-        sim_(load_world(param<std::string>(pnh, "world", "two_walls")), load(pnh),
+        sim_(load_world(param<std::string>(pnh, "world", "two_walls")), config_param(pnh),
              LockstepSimOptions{param(pnh, "duration", 30.0), static_cast<uint64_t>(param(pnh, "seed", 0)),
                                 param(pnh, "start_clearance", 0.2), param<std::string>(pnh, "objective", "")}) {
     if (param(pnh, "seed", 0) < 0) throw std::invalid_argument(pnh.resolveName("seed") + " must be >= 0");
@@ -111,12 +103,6 @@ class SimNode {
   }
 
  private:
-  static ExplorerConfig load(const ros::NodeHandle& pnh) {
-    const std::string path = param<std::string>(pnh, "config", "");
-    if (path.empty()) throw std::invalid_argument(pnh.resolveName("config") + " is not set (the YAML config file)");
-    return load_explorer_config(path);
-  }
-
   bool wait_ready() {
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(ready_timeout_);
     while (ros::ok() && ros::WallTime::now() < deadline) {

@@ -200,5 +200,12 @@ def main():
     return 1 if failures else 0
 
 
+def terminated(signum, _frame):
+    # ctest's timeout or a Ctrl-C: unwind, so that the finally clause kills the master and the nodes.
+    raise SystemExit(f"stopped by signal {signum}")
+
+
 if __name__ == "__main__":
+    signal.signal(signal.SIGTERM, terminated)
+    signal.signal(signal.SIGINT, terminated)
     sys.exit(main())
