@@ -51,12 +51,12 @@ void run_replay_command(const ReplayArgs& args) {
   write_replay_outputs(r, args.out);
   const nlohmann::json& c = r.counts;
   spdlog::info("replay ({}): human {} views fused of {} ({} outside the poses, {} beyond max_pose_gap); robot {} "
-               "frames fused of {} ({} outside the poses, {} beyond max_pose_gap, {} before the first view)",
+               "frames fused of {} ({} outside the poses, {} beyond max_pose_gap; {} waited for the first view)",
                config.objective, c["human"]["fused"].get<int64_t>(), c["human"]["frames"].get<int64_t>(),
                c["human"]["skipped_outside_poses"].get<int64_t>(), c["human"]["skipped_pose_gap"].get<int64_t>(),
                c["robot"]["fused"].get<int64_t>(), c["robot"]["frames"].get<int64_t>(),
                c["robot"]["skipped_outside_poses"].get<int64_t>(), c["robot"]["skipped_pose_gap"].get<int64_t>(),
-               c["robot"]["skipped_before_first_view"].get<int64_t>());
+               c["robot"]["deferred_to_first_view"].get<int64_t>());
   const nlohmann::json& p = c["plans"];
   spdlog::info("replay: {} plans ({} from state.txt, {} from poses; {} not planned: {} without a pose, {} from an "
                "invalid state); ROI entropy {:.0f} bits, map entropy {:.0f} bits; written to {}",

@@ -179,26 +179,23 @@ ReplayRun::ReplayRun(const ReplayConfig& config, const Sequence& human, const Se
 // and rows every second from the first robot frame at or after the first
 // view until the robot's last frame (rows: one mapping period on).
 void ReplayRun::schedule() {
-  if (hf_.frames.empty()) {
-    throw std::runtime_error(fmt::format("{}: no frame lies within the pose stream (max_pose_gap {} s)",
-                                         human_.dir.string(), config_.max_pose_gap));
+  for (const auto* f : {&hf_, &rf_}) {
+    if (f->frames.empty()) {
+      throw std::runtime_error(fmt::format("{}: no frame lies within the pose stream (max_pose_gap {} s)",
+                                           (f == &hf_ ? human_ : robot_).dir.string(), config_.max_pose_gap));
+    }
   }
   const double first_view = hf_.frames.front().second.t;
   for (size_t i = 0; i < hf_.frames.size(); ++i) events_.push_back({hf_.frames[i].second.t, kHumanView, i});
   for (size_t i = 0; i < rf_.frames.size(); ++i) {
-    if (rf_.frames[i].second.t < first_view) {
-      ++before_view_;  // the engine fuses robot frames only once the human has marked an ROI
-    } else {
-      events_.push_back({rf_.frames[i].second.t, kRobotFrame, i});
-    }
+    // The engine fuses robot frames only once an ROI exists: earlier ones
+    // wait for the first view (then go in with their own stamps, in order).
+    const double t = rf_.frames[i].second.t;
+    before_view_ += t < first_view;
+    events_.push_back({std::max(t, first_view), kRobotFrame, i});
   }
-  if (static_cast<size_t>(before_view_) == rf_.frames.size()) {
-    throw std::runtime_error(fmt::format("{}: no frame within the pose stream at or after the human's first view "
-                                         "(t = {})",
-                                         robot_.dir.string(), first_view));
-  }
-  const auto& first = rf_.frames[static_cast<size_t>(before_view_)].second;
-  t0_ = first.t;
+  const StampedPose& first = rf_.frames.front().second;
+  t0_ = std::max(first.t, first_view);  // both streams have begun
   t_end_ = rf_.frames.back().second.t;
   last_ = RobotState::At(first.position, camera_yaw(first.isometry()));
   const double rate = engine_.planner.planning_rate_hz;
@@ -292,7 +289,7 @@ nlohmann::json ReplayRun::counts() const {
                         {"invalid_state", invalid_},
                         {"first_invalid_state", first_invalid_},
                         {"outcomes", outcomes_}}}};
-  c["robot"]["skipped_before_first_view"] = before_view_;
+  c["robot"]["deferred_to_first_view"] = before_view_;
   return c;
 }
 

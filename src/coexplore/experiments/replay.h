@@ -4,7 +4,9 @@
 // fused); robot frames are fused; the engine plans at the planning rate from
 // the robot's recorded state. Events are taken in time order; at one stamp,
 // human views come first, then the plan, then the time-series row, then the
-// robot frame (as in a trial, which plans before it takes the frame).
+// robot frame (as in a trial, which plans before it takes the frame). Robot
+// frames older than the first human view are fused right after it (the
+// engine needs an ROI first), with their own stamps: every frame is fused.
 //
 // The config is that of `coexplore map` (grid, human, robot) plus optional
 // objective and planning sections and a replay section:

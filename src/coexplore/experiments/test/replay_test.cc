@@ -265,17 +265,30 @@ TEST(Replay, BadInputNamesTheProblemAndWritesNothing) {
   s.write("robot", {0.0, 1.0}, {0.0, 1.0}, &out);
   expect_error<std::runtime_error>([&] { s.replay("human", "robot"); },
                                    "depth.txt:3: the robot camera at (9, 0.1, 0.1) at t = 1 lies outside the grid");
-  s.write("late", {5.0}, {5.0});
-  expect_error<std::runtime_error>([&] { s.replay("late", "human"); },
-                                   "no frame within the pose stream at or after the human's first view");
   s.write("early", {0.0}, {0.5});
-  expect_error<std::runtime_error>([&] { s.replay("early", "human"); }, "no frame lies within the pose stream");
+  expect_error<std::runtime_error>([&] { s.replay("early", "human"); }, "early: no frame lies within the pose stream");
+  expect_error<std::runtime_error>([&] { s.replay("human", "early"); }, "early: no frame lies within the pose stream");
   // A corrupt image mid-sequence: an error naming it, and no output.
   s.write("robot2", {0.0, 1.0}, {0.0, 1.0});
   testing::write_text(s.tmp / "robot2/depth/000001.png", "garbage");
   expect_error<std::runtime_error>([&] { write_replay_outputs(s.replay("human", "robot2"), s.tmp / "out"); },
                                    "000001.png: not a PNG");
   EXPECT_FALSE(fs::exists(s.tmp / "out"));
+}
+
+// Robot frames older than the first human view wait for it, then go in with
+// their own stamps: every frame is fused, and planning starts at the view.
+TEST(Replay, RobotFramesBeforeTheFirstViewAreFusedAfterIt) {
+  PlaneAhead s;
+  s.write("human", {2.0}, {2.0});
+  s.write("robot", {0.0, 1.0, 2.0, 3.0}, {0.0, 1.0, 2.0, 3.0});
+  s.config.max_pose_gap = 1.0;
+  const ReplayResult r = s.replay("human", "robot");
+  EXPECT_EQ(r.counts["robot"]["fused"], 4);
+  EXPECT_EQ(r.counts["robot"]["deferred_to_first_view"], 2);
+  ASSERT_EQ(r.plans.size(), 2u);  // at 2 and 3
+  EXPECT_EQ(r.plans.front().t, 2.0);
+  EXPECT_EQ(r.explorer->stats()["robot_frames"]["frames"], 4);
 }
 
 TEST(Replay, WritesEveryOutputWithThePlansHeader) {
