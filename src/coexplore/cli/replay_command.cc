@@ -2,6 +2,7 @@
 // through the engine; writes the plans, the time series and the map.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -18,20 +19,19 @@ struct ReplayArgs {
   std::string config, human, robot, objective, out;
 };
 
-// Progress every tenth of the events, and at most every 10 s of wall time
-// otherwise silent (short sequences print nothing).
+// Progress at every tenth of the events once the replay has run for 2 s
+// (short replays stay quiet).
 class ProgressLog {
  public:
   void operator()(size_t done, size_t total) {
-    const auto now = std::chrono::steady_clock::now();
-    const size_t tenth = total / 10;
-    if (total < 1000 || done == total || (done % tenth != 0 && now - last_ < std::chrono::seconds(10))) return;
-    last_ = now;
+    const size_t tenth = std::max<size_t>(1, total / 10);
+    if (done == total || done % tenth != 0) return;
+    if (std::chrono::steady_clock::now() - start_ < std::chrono::seconds(2)) return;
     spdlog::info("replay: {:.0f}% ({} of {} events)", 100.0 * double(done) / double(total), done, total);
   }
 
  private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 void run_replay_command(const ReplayArgs& args) {
