@@ -166,7 +166,7 @@ class TrialRun {
   std::optional<HumanPath> walk_;
   std::vector<int64_t> view_steps_;  // the mapping steps of the human's views, 0 first
   size_t next_view_ = 1;
-  std::optional<HumanViewTracker> views_;  // only with more than the single view
+  std::optional<HumanViewTracker> views_;  // only with a walk or more than the single view
 };
 
 // The views' mapping steps: t = 0, then every human_view_interval_s seconds
