@@ -2,6 +2,7 @@
 // through the engine; writes the plans, the time series and the map.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -18,20 +19,19 @@ struct ReplayArgs {
   std::string config, human, robot, objective, out;
 };
 
-// Progress every tenth of the events, and at most every 10 s of wall time
-// otherwise silent (short sequences print nothing).
+// Progress at every tenth of the events once the replay has run for 2 s
+// (short replays stay quiet).
 class ProgressLog {
  public:
   void operator()(size_t done, size_t total) {
-    const auto now = std::chrono::steady_clock::now();
-    const size_t tenth = total / 10;
-    if (total < 1000 || done == total || (done % tenth != 0 && now - last_ < std::chrono::seconds(10))) return;
-    last_ = now;
+    const size_t tenth = std::max<size_t>(1, total / 10);
+    if (done == total || done % tenth != 0) return;
+    if (std::chrono::steady_clock::now() - start_ < std::chrono::seconds(2)) return;
     spdlog::info("replay: {:.0f}% ({} of {} events)", 100.0 * double(done) / double(total), done, total);
   }
 
  private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 void run_replay_command(const ReplayArgs& args) {
@@ -51,12 +51,12 @@ void run_replay_command(const ReplayArgs& args) {
   write_replay_outputs(r, args.out);
   const nlohmann::json& c = r.counts;
   spdlog::info("replay ({}): human {} views fused of {} ({} outside the poses, {} beyond max_pose_gap); robot {} "
-               "frames fused of {} ({} outside the poses, {} beyond max_pose_gap, {} before the first view)",
+               "frames fused of {} ({} outside the poses, {} beyond max_pose_gap; {} waited for the first view)",
                config.objective, c["human"]["fused"].get<int64_t>(), c["human"]["frames"].get<int64_t>(),
                c["human"]["skipped_outside_poses"].get<int64_t>(), c["human"]["skipped_pose_gap"].get<int64_t>(),
                c["robot"]["fused"].get<int64_t>(), c["robot"]["frames"].get<int64_t>(),
                c["robot"]["skipped_outside_poses"].get<int64_t>(), c["robot"]["skipped_pose_gap"].get<int64_t>(),
-               c["robot"]["skipped_before_first_view"].get<int64_t>());
+               c["robot"]["deferred_to_first_view"].get<int64_t>());
   const nlohmann::json& p = c["plans"];
   spdlog::info("replay: {} plans ({} from state.txt, {} from poses; {} not planned: {} without a pose, {} from an "
                "invalid state); ROI entropy {:.0f} bits, map entropy {:.0f} bits; written to {}",
