@@ -37,6 +37,10 @@ if(COEXPLORE_PYTHON)
                         "(Debian: python3-dev pybind11-dev)")
   endif()
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # -fPIC alone lets another shared object interpose the layers' functions, so
+  # GCC stops inlining them into each other (a trial ran 3.5% more
+  # instructions); nothing interposes them.
+  add_compile_options(-fno-semantic-interposition)
 endif()
 
 if(COEXPLORE_BUILD_TESTS)

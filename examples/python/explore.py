@@ -26,7 +26,10 @@ def explore(world_name, objective, steps):
     world = coexplore.load_world(world_name)
     config = coexplore.load_trial_config().explorer_config(world)
     ex = coexplore.Explorer(config, objective)
-    human_cam, robot_cam = config.human_camera, config.robot_camera
+    human_cam = config.human_camera
+    # The robot's D455 at every 8th pixel: about the rays a study's trial casts
+    # (every 2nd pixel, then every 4th ray), at the configured robot range.
+    robot_cam = coexplore.Camera.d455(config.robot_camera.max_range, 8)
 
     # The human's view, as a depth image in metres (a real camera's uint16
     # image would be passed the same way, scaled by camera.depth_scale).
@@ -67,12 +70,15 @@ def plot(world, ex, records, out):
     a2.plot(records[:, 0], records[:, 2], "k--", label="map entropy")
     a2.set_ylabel("map entropy (bits)")
     a.set_title(f"{ex.objective}: entropy while exploring")
-    # Views are (nx, ny, nz); any() over z gives (nx, ny), drawn with x across.
-    roi = m.roi.any(axis=2)
-    occupied = (m.state() == 2).any(axis=2)
-    image = np.zeros(roi.shape + (3,))
-    image[roi] = [0.6, 0.9, 0.6]
-    image[occupied] = [0.8, 0.1, 0.1]
+    # Views are (nx, ny, nz), indexed [ix, iy, iz]; the cells 0.5 to 3 m above
+    # the floor, reduced over z, give (nx, ny) images, drawn with x across.
+    z = m.origin[2] + (np.arange(m.shape[2]) + 0.5) * m.resolution - world.box_min[2]
+    band = (z > 0.5) & (z < 3.0)
+    state = m.state()[:, :, band]
+    image = np.zeros(m.shape[:2] + (3,))
+    image[(state == 1).any(axis=2)] = [0.55, 0.55, 0.55]
+    image[m.roi[:, :, band].any(axis=2)] = [0.6, 0.9, 0.6]
+    image[(state == 2).any(axis=2)] = [0.8, 0.1, 0.1]
     lo, hi = m.origin, m.origin + np.array(m.shape) * m.resolution
     b.imshow(image.transpose(1, 0, 2), origin="lower", extent=[lo[0], hi[0], lo[1], hi[1]])
     b.plot(records[:, 3], records[:, 4], "k.-", markersize=3, label="robot")
@@ -80,7 +86,7 @@ def plot(world, ex, records, out):
     b.set_xlabel("x (m)")
     b.set_ylabel("y (m)")
     b.legend(loc="upper right")
-    b.set_title(f"{world.name}: ROI (green), occupied (red)")
+    b.set_title(f"{world.name}, 0.5-3 m up: free grey, ROI green, occupied red", fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=100)
 

@@ -14,11 +14,15 @@ install(TARGETS coexplore_python LIBRARY DESTINATION ${COEXPLORE_PYTHON_INSTALL_
 install(FILES coexplore.pyi DESTINATION ${COEXPLORE_PYTHON_INSTALL_DIR})
 
 if(COEXPLORE_BUILD_TESTS)
-  # pytest with Debian's interpreter, the module from this build tree and the
-  # `coexplore` command next to it (the tests compare against its outputs).
-  add_test(NAME python_bindings
-           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test
-                   ${PROJECT_SOURCE_DIR}/examples/python)
-  set_tests_properties(python_bindings PROPERTIES LABELS python TIMEOUT 900
-    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:coexplore_python>;COEXPLORE_CLI=$<TARGET_FILE:coexplore_cli>;COEXPLORE_SOURCE_DIR=${PROJECT_SOURCE_DIR};COEXPLORE_BUILD_DIR=${PROJECT_BINARY_DIR};COEXPLORE_PYTHON_INSTALL_DIR=${COEXPLORE_PYTHON_INSTALL_DIR}")
+  # pytest with Debian's interpreter, one ctest test per file: the module from
+  # this build tree, the `coexplore` command beside it (several tests compare
+  # with its outputs), no bytecode or cache written into the source tree.
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.py)
+  foreach(file ${python_tests})
+    get_filename_component(name ${file} NAME_WE)
+    string(REGEX REPLACE "^test_" "python_module_" name ${name})
+    add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file})
+    set_tests_properties(${name} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=$<TARGET_FILE_DIR:coexplore_python>;PYTHONDONTWRITEBYTECODE=1;COEXPLORE_CLI=$<TARGET_FILE:coexplore_cli>;COEXPLORE_SOURCE_DIR=${PROJECT_SOURCE_DIR};COEXPLORE_BUILD_DIR=${PROJECT_BINARY_DIR};COEXPLORE_PYTHON_INSTALL_DIR=${COEXPLORE_PYTHON_INSTALL_DIR}")
+  endforeach()
 endif()

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "coexplore/python/bindings.h"
@@ -109,7 +110,8 @@ Points::Points(py::handle obj, const char* what) {
   if (!is_f32 && !array_.dtype().is(py::dtype::of<double>())) {
     throw std::invalid_argument(fmt::format("{}: expected float32 or float64, got dtype {}", what, dtype_text(array_)));
   }
-  if (is_f32 && (array_.flags() & py::array::c_style)) {
+  const bool aligned = reinterpret_cast<uintptr_t>(array_.data()) % alignof(float) == 0;
+  if (is_f32 && aligned && (array_.flags() & py::array::c_style)) {
     // An N x 3 C-contiguous float32 array is N packed Vector3f: no copy.
     span_ = {reinterpret_cast<const Eigen::Vector3f*>(array_.data()), n};
     return;

@@ -78,7 +78,8 @@ void bind_map(py::module_& m) {
       "The shared occupancy map: a dense grid of nx x ny x nz cubic cells. The arrays log_odds, roi and "
       "distance are read-only views of shape (nx, ny, nz) (no copy; they change as frames are fused) in the "
       "grid's storage order: x fastest, strides (s, s*nx, s*nx*ny) bytes (Fortran order), so a[ix, iy, iz] is "
-      "cell (ix, iy, iz) and a.ravel(order='F') is the C++ array. A view keeps its map (and its Explorer) alive.")
+      "cell (ix, iy, iz) and a.ravel(order='F') is the C++ array. A view keeps its map (and its Explorer) alive. "
+      "A view read while another thread fuses a frame sees the frame half fused; the methods wait for it.")
       .def_property_readonly(
           "log_odds", [](py::object self) { return grid_view(data(self).grid().log_odds_data(), data(self).grid().geometry().dims(), self); },
           "float32 occupancy log-odds per cell (0 = unknown or p = 0.5), clamped to the robot model's bounds.")
