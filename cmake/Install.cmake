@@ -13,10 +13,11 @@ target_link_libraries(coexplore_all INTERFACE ${COEXPLORE_LAYERS})
 install(TARGETS coexplore_all coexplore_octomap EXPORT coexploreTargets)
 
 # Headers keep their include paths: <prefix>/include/coexplore/<layer>/x.h.
-# Not the tests' helpers, nor the command's own headers (cli is no library).
+# Not the tests' helpers, nor the command's or the Python module's own headers
+# (cli and python are no libraries).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/coexplore DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h"
-        PATTERN test EXCLUDE PATTERN tools EXCLUDE PATTERN cli EXCLUDE)
+        PATTERN test EXCLUDE PATTERN tools EXCLUDE PATTERN cli EXCLUDE PATTERN python EXCLUDE)
 
 # The command, and the figure scripts it runs: it looks for them in
 # <exe>/../share/coexplore/python, so bin/ and share/ must stay siblings.
