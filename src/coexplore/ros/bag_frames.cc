@@ -81,16 +81,15 @@ BagReport for_each_bag_frame(const std::filesystem::path& path, const BagTopics&
     const sensor_msgs::CameraInfoConstPtr info = p.infos.at(stamp);
     p.images.erase(stamp);
     p.infos.erase(stamp);
-    Eigen::Isometry3d pose;
-    try {
-      pose = isometry(tf.lookupTransform(topics.world_frame, image->header.frame_id, stamp).transform);
-    } catch (const std::runtime_error&) {  // tf2::TransformException: no transform at that stamp
+    const std::optional<geometry_msgs::TransformStamped> pose =
+        transform_at(tf, topics.world_frame, image->header.frame_id, stamp);
+    if (!pose) {
       ++report.dropped_no_pose;
       return;
     }
     std::optional<DepthFrame> frame;
     try {
-      frame.emplace(frame_from_messages(*image, *info, pose, *p.camera, topics.depth_scale));
+      frame.emplace(frame_from_messages(*image, *info, isometry(pose->transform), *p.camera, topics.depth_scale));
     } catch (const std::invalid_argument&) {
       ++report.bad;
       return;

@@ -11,9 +11,11 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/time.h>
+#include <tf2/buffer_core.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <optional>
 #include <span>
 #include <string>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
@@ -61,6 +63,11 @@ DepthFrame frame_from_messages(const sensor_msgs::Image& image, const sensor_msg
 Eigen::Isometry3d isometry(const geometry_msgs::Transform& transform);
 /// The transform of an isometry (its rotation block must be a rotation).
 geometry_msgs::Transform transform(const Eigen::Isometry3d& pose);
+/// The transform target <- source at `stamp` if tf2 holds it. tf2 reads stamp
+/// 0 as "the latest", so a frame stamped 0 takes the transform at 0 (from 1 ns
+/// later when a later one exists), never a later one.
+std::optional<geometry_msgs::TransformStamped> transform_at(const tf2::BufferCore& tf, const std::string& target,
+                                                            const std::string& source, const ros::Time& stamp);
 /// Heading about z of a level body with this orientation, and back.
 double yaw_of(const geometry_msgs::Quaternion& q);
 geometry_msgs::Quaternion quaternion_of_yaw(double yaw);

@@ -80,10 +80,10 @@ class ExplorerNode {
   std::optional<Eigen::Isometry3d> lookup(const std::string& frame, const ros::Time& t) {
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(tf_timeout_);
     while (!frame.empty() && ros::ok()) {
-      if (tf_.canTransform(world_frame_, frame, t)) {
+      if (const auto tf = transform_at(tf_, world_frame_, frame, t)) {
         try {
-          return isometry(tf_.lookupTransform(world_frame_, frame, t).transform);
-        } catch (const std::exception& e) {
+          return isometry(tf->transform);
+        } catch (const std::invalid_argument& e) {
           ROS_WARN_THROTTLE(5.0, "coexplore_node: transform %s <- %s: %s", world_frame_.c_str(), frame.c_str(), e.what());
           return std::nullopt;
         }

@@ -183,6 +183,24 @@ geometry_msgs::Transform transform(const Eigen::Isometry3d& pose) {
   return tf;
 }
 
+std::optional<geometry_msgs::TransformStamped> transform_at(const tf2::BufferCore& tf, const std::string& target,
+                                                            const std::string& source, const ros::Time& t) {
+  try {
+    if (!t.isZero()) {
+      if (tf.canTransform(target, source, t)) return tf.lookupTransform(target, source, t);
+      return std::nullopt;
+    }
+    const ros::Time just_after(0, 1);
+    if (tf.canTransform(target, source, just_after)) return tf.lookupTransform(target, source, just_after);
+    if (tf.canTransform(target, source, t)) {
+      geometry_msgs::TransformStamped latest = tf.lookupTransform(target, source, t);
+      if (latest.header.stamp.isZero()) return latest;
+    }
+  } catch (const std::runtime_error&) {  // tf2's exceptions: not available after all
+  }
+  return std::nullopt;
+}
+
 double yaw_of(const geometry_msgs::Quaternion& q) {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }

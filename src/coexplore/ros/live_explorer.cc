@@ -10,10 +10,6 @@ namespace {
 // Stream times are compared with this slack: stamps come as whole
 // nanoseconds, so t = k / rate is off by up to a nanosecond.
 constexpr double kTimeSlack = 1e-6;
-// A robot frame is fused once 3/4 of a mapping period has passed since the
-// last fused one: a 30 Hz camera is fused at 10 Hz, and jitter of a quarter
-// period never skips a frame of a camera at the mapping rate.
-constexpr double kMinFrameSpacing = 0.75;
 
 }  // namespace
 
@@ -75,21 +71,14 @@ FrameResult LiveExplorer::human_view(const DepthFrame& f) {
 
 FrameResult LiveExplorer::robot_frame(const DepthFrame& f) {
   FrameResult r;
-  const double spacing = kMinFrameSpacing * explorer_.config().planner.mapping_period();
-  if (robot_fused_t_ && f.t < *robot_fused_t_ + spacing && f.t >= *robot_fused_t_) {
-    r.fate = FrameFate::kSkipped;
-    ++counters_.robot_skipped;
-  } else {
-    try {
-      r.report = explorer_.add_robot_frame(f.t, f.world_from_camera, f.depth, f.camera);
-      robot_fused_t_ = f.t;
-      ++counters_.robot_fused;
-      frame_drives_plan(f);
-    } catch (const std::exception& e) {
-      r.fate = FrameFate::kRejected;
-      r.error = e.what();
-      ++counters_.rejected;
-    }
+  try {
+    r.report = explorer_.add_robot_frame(f.t, f.world_from_camera, f.depth, f.camera);
+    ++counters_.robot_fused;
+    frame_drives_plan(f);
+  } catch (const std::exception& e) {
+    r.fate = FrameFate::kRejected;
+    r.error = e.what();
+    ++counters_.rejected;
   }
   if (!robot_handled_t_ || f.t > *robot_handled_t_) robot_handled_t_ = f.t;
   return r;
@@ -164,7 +153,6 @@ nlohmann::json LiveExplorer::counters_json() const {
   const Counters& c = counters_;
   return {{"human_fused", c.human_fused},
           {"robot_fused", c.robot_fused},
-          {"robot_skipped_rate", c.robot_skipped},
           {"rejected", c.rejected},
           {"bad_messages", c.bad_messages},
           {"human_dropped_no_pose", c.human_dropped_no_pose},
@@ -201,7 +189,6 @@ void LiveExplorer::reset() {
   explorer_.reset();
   counters_ = {};
   robot_handled_t_.reset();
-  robot_fused_t_.reset();
   next_plan_t_.reset();
   last_stats_t_.reset();
   pending_.reset();

@@ -49,7 +49,6 @@ struct LiveOptions {
 /// What became of one input frame.
 enum class FrameFate {
   kFused,     ///< handed to the engine
-  kSkipped,   ///< a robot frame within 3/4 of a mapping period of the last fused one
   kRejected,  ///< the engine refused it (message in FrameResult::error)
 };
 
@@ -85,8 +84,8 @@ class LiveExplorer {
 
   /// A human view (marks the ROI and is fused).
   FrameResult human_view(const DepthFrame& frame);
-  /// A robot depth frame: fused unless it follows the last fused one within
-  /// 3/4 of a mapping period (a camera faster than the mapping rate). Until
+  /// A robot depth frame, fused (every one: the map is the one OctoMap would
+  /// build from the same frames; the mapping rate is the simulator's). Until
   /// any odometry arrives, fused frames also drive the plans: one reaching the
   /// next planning time makes a plan pending from the camera's pose (its
   /// position, the heading of its optical axis, the velocity since the last
@@ -128,7 +127,7 @@ class LiveExplorer {
 
  private:
   struct Counters {
-    int64_t human_fused = 0, robot_fused = 0, robot_skipped = 0, rejected = 0, bad_messages = 0;
+    int64_t human_fused = 0, robot_fused = 0, rejected = 0, bad_messages = 0;
     int64_t human_dropped_no_pose = 0, robot_dropped_no_pose = 0;
     int64_t plans = 0, plans_on_stale_map = 0, plans_from_odometry = 0;
   };
@@ -139,7 +138,7 @@ class LiveExplorer {
   Explorer explorer_;
   LiveOptions options_;
   Counters counters_;
-  std::optional<double> robot_handled_t_, robot_fused_t_, next_plan_t_, last_stats_t_;
+  std::optional<double> robot_handled_t_, next_plan_t_, last_stats_t_;
   bool odometry_seen_ = false;
   std::optional<DepthFrame> last_fused_;  // pose and time only (no image), for the velocity
   void frame_drives_plan(const DepthFrame& frame);

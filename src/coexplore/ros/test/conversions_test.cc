@@ -153,6 +153,32 @@ TEST(PoseConversion, TransformRoundTripAndNormalisation) {
   EXPECT_THROW(isometry(tf), std::invalid_argument);
 }
 
+TEST(PoseConversion, TransformAtStampZeroIsNeverALaterTransform) {
+  auto sample = [](double t, double x) {
+    geometry_msgs::TransformStamped s;
+    s.header.stamp = ros::Time().fromSec(t);
+    s.header.frame_id = "map";
+    s.child_frame_id = "cam";
+    s.transform.translation.x = x;
+    s.transform.rotation.w = 1.0;
+    return s;
+  };
+  tf2::BufferCore later;
+  later.setTransform(sample(1.0, 5.0), "test");
+  EXPECT_FALSE(transform_at(later, "map", "cam", ros::Time(0)));  // tf2 alone would answer with t = 1's
+  EXPECT_FALSE(transform_at(later, "map", "cam", stamp(2.0)));    // no extrapolation
+  tf2::BufferCore only_zero;
+  only_zero.setTransform(sample(0.0, 3.0), "test");
+  ASSERT_TRUE(transform_at(only_zero, "map", "cam", ros::Time(0)));
+  EXPECT_EQ(transform_at(only_zero, "map", "cam", ros::Time(0))->transform.translation.x, 3.0);
+  tf2::BufferCore both;
+  both.setTransform(sample(0.0, 3.0), "test");
+  both.setTransform(sample(1.0, 5.0), "test");
+  EXPECT_NEAR(transform_at(both, "map", "cam", ros::Time(0))->transform.translation.x, 3.0, 1e-8);
+  EXPECT_EQ(transform_at(both, "map", "cam", stamp(0.5))->transform.translation.x, 4.0);
+  EXPECT_FALSE(transform_at(both, "map", "other", stamp(0.5)));
+}
+
 TEST(OdometryConversion, RoundTripKeepsTheStateButAccelerations) {
   RobotState s = RobotState::At({1.5, -2.25, 1.85}, 2.9);
   s.v_x = 0.6;

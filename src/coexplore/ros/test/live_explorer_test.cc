@@ -68,13 +68,16 @@ TEST_F(LiveExplorerTest, ForcedPlanIsCountedAsStale) {
   EXPECT_EQ(counter(live_, "plans_on_stale_map"), 1);
 }
 
-TEST_F(LiveExplorerTest, AFasterCameraIsFusedAtTheMappingRate) {
+TEST_F(LiveExplorerTest, EveryFrameOfAFasterCameraIsFusedAndPlansKeepTheirRate) {
   live_.human_view(sim_.human_view());
-  int fused = 0;
-  for (int k = 0; k <= 30; ++k) fused += live_.robot_frame(robot_at(k / 30.0)).fate == FrameFate::kFused;
-  EXPECT_EQ(fused, 11);  // 0, 0.1, ..., 1.0 s
-  EXPECT_EQ(counter(live_, "robot_skipped_rate"), 20);
-  EXPECT_EQ(live_.explorer().stats()["robot_frames"]["frames"], 11);
+  live_.odometry(0.0, sim_.state());
+  ASSERT_TRUE(live_.plan_if_due());
+  for (int k = 0; k <= 30; ++k) EXPECT_EQ(live_.robot_frame(robot_at(k / 30.0)).fate, FrameFate::kFused) << k;
+  EXPECT_EQ(live_.explorer().stats()["robot_frames"]["frames"], 31);
+  live_.odometry(0.5, live_.explorer().reference_state(0.5));
+  EXPECT_FALSE(live_.plan_pending());
+  live_.odometry(1.0, live_.explorer().reference_state(1.0));
+  EXPECT_TRUE(live_.plan_if_due());
 }
 
 TEST_F(LiveExplorerTest, DroppedFramesAreCountedAndStillAdvanceTheRobotStream) {
