@@ -11,8 +11,20 @@ endif()
 
 option(COEXPLORE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(COEXPLORE_BUILD_BENCH "Build coexplore_bench (Google Benchmark)" ON)
+# A second build for the test suite (scripts/test.sh: build-asan).
+option(COEXPLORE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Only the readers' libFuzzer targets, with clang (scripts/fuzz.sh: build-fuzz).
+option(COEXPLORE_FUZZ "Build only the fuzz targets of fuzz/ (needs clang)" OFF)
 
 include(cmake/Dependencies.cmake)
+if(COEXPLORE_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+if(COEXPLORE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 include(cmake/Layer.cmake)
 
 if(COEXPLORE_BUILD_TESTS)
@@ -31,6 +43,7 @@ add_subdirectory(src/coexplore/engine)
 add_subdirectory(src/coexplore/sim)
 add_subdirectory(src/coexplore/experiments)
 add_subdirectory(src/coexplore/cli)
+add_subdirectory(fuzz)
 if(COEXPLORE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

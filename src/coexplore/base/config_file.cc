@@ -18,7 +18,7 @@ std::string compose(std::string_view file, int line, std::string_view key_path, 
     if (!out.empty()) out += ": ";
     out += part;
   }
-  return out;
+  return io_detail::escape_control(out);  // one line whatever the file holds: a quoted value may span lines
 }
 
 // 1-based line of a node read from YAML text, or `fallback` for a node built in code.

@@ -20,6 +20,10 @@ std::string read_whole_file(const std::filesystem::path& path) {
   if (st.type() == std::filesystem::file_type::directory) {
     throw std::runtime_error(fmt::format("{}: is a directory, expected a file", path.string()));
   }
+  // A device or a pipe has no size to bound a read by (/dev/zero never ends).
+  if (st.type() != std::filesystem::file_type::regular) {
+    throw std::runtime_error(fmt::format("{}: is not a regular file", path.string()));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
   std::ostringstream buffer;
@@ -35,12 +39,25 @@ void check_count_fits(uint64_t count, uint64_t item_size, uint64_t available, st
                                           item_size, unit, available, unit));
 }
 
+namespace {
+void append_escaped(std::string& out, unsigned char c) { out += fmt::format("\\x{:02x}", c); }
+}  // namespace
+
 std::string printable(std::string_view bytes, size_t max) {
   std::string out;
   for (unsigned char c : bytes) {
     if (out.size() >= max) return out + "...";
     if (c >= 0x20 && c < 0x7f) out.push_back(static_cast<char>(c));
-    else out += fmt::format("\\x{:02x}", c);
+    else append_escaped(out, c);
+  }
+  return out;
+}
+
+std::string escape_control(std::string_view text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c < 0x20 || c == 0x7f) append_escaped(out, c);
+    else out.push_back(static_cast<char>(c));
   }
   return out;
 }

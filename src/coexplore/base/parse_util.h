@@ -34,6 +34,10 @@ void check_count_fits(uint64_t count, uint64_t item_size, uint64_t available, st
 /// byte as \xNN, cut after `max` characters with "...".
 std::string printable(std::string_view bytes, size_t max = 40);
 
+/// `text` with its control characters (newlines, ...) as \xNN and all else
+/// kept (UTF-8 names too): one line whatever it holds.
+std::string escape_control(std::string_view text);
+
 /// Numeric scalar types of PLY and PCD.
 enum class Scalar { kI8, kU8, kI16, kU16, kI32, kU32, kI64, kU64, kF32, kF64 };
 int scalar_size(Scalar s);

@@ -67,7 +67,9 @@ DepthImage decode_depth_png(std::string_view bytes, double scale) {
   std::unique_ptr<stbi_us, void (*)(void*)> pixels(stbi_load_16_from_memory(data, len, &w, &h, &channels, 1),
                                                    stbi_image_free);
   if (!pixels) {
-    throw std::invalid_argument(fmt::format("cannot decode PNG (truncated or corrupt): {}", stbi_failure_reason()));
+    // stb_image names an unknown chunk by its raw type bytes.
+    throw std::invalid_argument(
+        fmt::format("cannot decode PNG (truncated or corrupt): {}", io_detail::printable(stbi_failure_reason())));
   }
   DepthImage image;
   image.width = w;

@@ -12,12 +12,13 @@
 namespace coexplore {
 namespace fs = std::filesystem;
 
-ObservationSpec read_observation_file(const fs::path& path) {
-  const ConfigFile file(path);
+ObservationSpec read_observation_file(const fs::path& path) { return parse_observation(ConfigFile(path)); }
+
+ObservationSpec parse_observation(const ConfigFile& file) {
   const ConfigSection root = file.top_level();
   root.check_keys({"sensor", "pose", "cloud", "cloud_frame", "depth", "depth_scale"});
   ObservationSpec s;
-  s.file = path;
+  s.file = file.path();
   auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? fs::path(p) : file.folder() / p; };
   s.sensor = root.one_of("sensor", "", {"human", "robot"});
   const ConfigSection pose = root.child("pose");

@@ -33,6 +33,10 @@ struct ObservationSpec {
 /// Reads an observation YAML (strict keys); errors name the file and key.
 ObservationSpec read_observation_file(const std::filesystem::path& path);
 
+class ConfigFile;
+/// read_observation_file on a config already loaded (paths resolved against file.folder()).
+ObservationSpec parse_observation(const ConfigFile& file);
+
 /// An observation as world-frame points ready for ScanIntegrator::integrate.
 struct ObservationScan {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();

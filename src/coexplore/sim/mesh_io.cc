@@ -38,28 +38,45 @@ void append_mesh(const aiScene* scene, const aiNode* node, const aiMatrix4x4& pa
   for (unsigned c = 0; c < node->mNumChildren; ++c) append_mesh(scene, node->mChildren[c], m, scale, out);
 }
 
-}  // namespace
+// The triangles of an imported scene; `name` (the file, or "mesh") for messages.
+TriangleMesh scene_to_mesh(const Assimp::Importer& importer, const aiScene* scene, const std::string& name,
+                           double scale) {
+  if (!scene || !scene->mRootNode) {
+    std::string why = importer.GetErrorString();
+    for (char& c : why) if (c == '\n' || c == '\r') c = ' ';
+    throw std::runtime_error(fmt::format("cannot read mesh '{}': {}", name, why));
+  }
+  TriangleMesh mesh;
+  append_mesh(scene, scene->mRootNode, aiMatrix4x4(), scale, mesh);
+  if (mesh.empty()) throw std::invalid_argument(fmt::format("mesh '{}' has no triangles", name));
+  mesh.validate();
+  return mesh;
+}
 
-TriangleMesh load_mesh(const std::filesystem::path& path, double scale) {
+constexpr unsigned kImportSteps = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
+
+void check_scale(double scale) {
   if (!(scale > 0 && std::isfinite(scale))) {
     throw std::invalid_argument(fmt::format("mesh scale must be positive, got {}", scale));
   }
+}
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::filesystem::path& path, double scale) {
+  check_scale(scale);
   if (!std::filesystem::is_regular_file(path)) {
     throw std::runtime_error(fmt::format("mesh file '{}' does not exist", path.string()));
   }
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
-  if (!scene || !scene->mRootNode) {
-    std::string why = importer.GetErrorString();
-    for (char& c : why) if (c == '\n' || c == '\r') c = ' ';
-    throw std::runtime_error(fmt::format("cannot read mesh '{}': {}", path.string(), why));
-  }
-  TriangleMesh mesh;
-  append_mesh(scene, scene->mRootNode, aiMatrix4x4(), scale, mesh);
-  if (mesh.empty()) throw std::invalid_argument(fmt::format("mesh '{}' has no triangles", path.string()));
-  mesh.validate();
-  return mesh;
+  return scene_to_mesh(importer, importer.ReadFile(path.string(), kImportSteps), path.string(), scale);
+}
+
+TriangleMesh load_mesh_from_memory(std::string_view bytes, const std::string& format, double scale) {
+  check_scale(scale);
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportSteps, format.c_str());
+  return scene_to_mesh(importer, scene, "mesh", scale);
 }
 
 std::string mesh_to_ply(const TriangleMesh& mesh) {

@@ -150,5 +150,15 @@ TEST_F(ConfigFileTest, ReadsValuesOverFallbacks) {
   EXPECT_NO_THROW(file.finish());
 }
 
+// A value spanning lines (a fuzzer's find) is quoted on one line.
+TEST(ConfigErrorFormat, AValueSpanningLinesStaysOneLine) {
+  try {
+    ConfigFile::from_string("\"tix\n\no:#\"\n");
+    ADD_FAILURE() << "a scalar document was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "1: expected a map of settings at the top level, got 'tix\\x0ao:#'");
+  }
+}
+
 }  // namespace
 }  // namespace coexplore

@@ -23,6 +23,7 @@ TEST(ReadWholeFile, SaysWhatTheSystemSays) {
   std::filesystem::create_symlink("absent", dir / "dangling");
   expect_error<std::runtime_error>([&] { read_whole_file(dir / "dangling"); }, "dangling: no such file");
   expect_error<std::runtime_error>([&] { read_whole_file(dir.path()); }, "is a directory, expected a file");
+  expect_error<std::runtime_error>([&] { read_whole_file("/dev/zero"); }, "/dev/zero: is not a regular file");
   testing::write_text(dir / "f", "abc");
   std::filesystem::create_symlink("f", dir / "link");
   EXPECT_EQ(read_whole_file(dir / "link"), "abc");
@@ -42,6 +43,7 @@ TEST(Printable, QuotesBinaryAndCutsLongText) {
   EXPECT_EQ(printable("DATA"), "DATA");
   EXPECT_EQ(printable(std::string_view("a\0b\x7f\xff", 5)), "a\\x00b\\x7f\\xff");
   EXPECT_EQ(printable(std::string(100, 'z'), 10), std::string(10, 'z') + "...");
+  EXPECT_EQ(escape_control("a\nb\r\x7f caf\xc3\xa9"), "a\\x0ab\\x0d\\x7f caf\xc3\xa9");
 }
 
 }  // namespace

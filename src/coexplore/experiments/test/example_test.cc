@@ -6,6 +6,7 @@
 
 #include "coexplore/experiments/map_fusion.h"
 #include "coexplore/io/map_writers.h"
+#include "coexplore/io/point_cloud.h"
 #include "coexplore/map/roi_frustum.h"
 #include "coexplore/base/test/test_util.h"
 
@@ -55,7 +56,13 @@ TEST(SimpleScene, HumanObservationMatchesTheScene) {
     }
   }
   EXPECT_EQ(map.skipped_nonfinite, 0);
-  EXPECT_EQ(map.observations.at(0).report.rays, 15492);
+  // One ray per point of the cloud (all finite, none within min range), counted
+  // from the file rather than remembered (README: 15492).
+  const PointCloud cloud = read_point_cloud(human.cloud);
+  int64_t usable = 0;
+  for (const Eigen::Vector3f& p : cloud.points) usable += p.allFinite() && p.norm() >= config.human.camera.min_range();
+  EXPECT_EQ(usable, int64_t(cloud.points.size()));
+  EXPECT_EQ(map.observations.at(0).report.rays, usable);
 }
 
 TEST(SimpleScene, OutputsWrittenAndMapBtLoads) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 
@@ -126,6 +128,53 @@ TEST(RoiFrustum, VerticesAndBoundaries) {
   const RoiFrustum half(cam, Eigen::Isometry3d::Identity(), 2.0, 0.5);
   EXPECT_FALSE(half.contains({1.5, 0, 2}));
   EXPECT_TRUE(half.contains({0.9, 0.9, 2}));
+}
+
+// A rotated pose, a non-square camera and p < 1, against corners worked out by
+// hand, and the marked cells on a grid laid out by hand (not from bounds()).
+TEST(RoiFrustum, RotatedNonSquareCameraHandComputedCorners) {
+  // 200 x 100 pixels, fx = fy = 100, centred: the central half (p = 0.5) spans
+  // u 49.5..149.5, v 24.5..74.5, i.e. x = +-2, y = +-1 at z = 4 (camera frame).
+  Intrinsics k;
+  k.width = 200;
+  k.height = 100;
+  k.fx = k.fy = 100;
+  k.cx = 99.5;
+  k.cy = 49.5;
+  const DepthCamera cam(k, 0.1, 10.0);
+  // Facing yaw 30 deg, level: forward (cos 30, sin 30, 0), right (sin 30, -cos 30, 0), down -z.
+  const double r3 = std::sqrt(3.0);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear().col(0) = Eigen::Vector3d(0.5, -r3 / 2, 0);
+  pose.linear().col(1) = Eigen::Vector3d(0, 0, -1);
+  pose.linear().col(2) = Eigen::Vector3d(r3 / 2, 0.5, 0);
+  pose.translation() = Eigen::Vector3d(1, 2, 3);
+  const RoiFrustum f(cam, pose, 4.0, 0.5);
+  const std::array<Eigen::Vector3d, 5> expect = {
+      Eigen::Vector3d(1, 2, 3),                  // apex
+      Eigen::Vector3d(2 * r3, 4 + r3, 4),        // top-left: (-2, -1, 4)
+      Eigen::Vector3d(2 + 2 * r3, 4 - r3, 4),    // top-right: (2, -1, 4)
+      Eigen::Vector3d(2 + 2 * r3, 4 - r3, 2),    // bottom-right: (2, 1, 4)
+      Eigen::Vector3d(2 * r3, 4 + r3, 2)};       // bottom-left: (-2, 1, 4)
+  for (int i = 0; i < 5; ++i) EXPECT_LT((f.vertices()[i] - expect[i]).norm(), 1e-12) << i;
+  EXPECT_NEAR(f.measure(), 4.0 * 2.0 * 4.0 / 3.0, 1e-12);
+  EXPECT_TRUE(f.contains(Eigen::Vector3d(1 + 2 * r3, 4, 3)));           // centre of the far face
+  EXPECT_FALSE(f.contains(Eigen::Vector3d(1 + 2 * r3, 4, 3) + 0.01 * Eigen::Vector3d(r3 / 2, 0.5, 0)));  // beyond it
+  EXPECT_FALSE(f.contains(Eigen::Vector3d(2 * r3, 4 + r3, 4.05)));      // above the top-left corner
+  // A grid over x 0..6, y 1..7, z 1..5 (holding every vertex, by the numbers above).
+  const double res = 0.1;
+  const GridGeometry g({0, 1, 1}, {6, 7, 5}, res);
+  OccupancyGrid grid(g);
+  const int64_t marked = mark_roi(grid, f);
+  const double cells = f.measure() / (res * res * res);
+  EXPECT_NEAR(double(marked), cells, 0.02 * cells);
+  // Each marked cell's centre, in the camera frame, within the window's pyramid.
+  for (int64_t i = 0; i < g.num_cells(); ++i) {
+    const Eigen::Vector3d c = pose.inverse() * g.center(i);
+    const bool inside = c.z() >= 0 && c.z() <= 4 && std::abs(c.x()) <= c.z() / 2 && std::abs(c.y()) <= c.z() / 4;
+    if (std::abs(std::abs(c.x()) - c.z() / 2) < 1e-9 || std::abs(std::abs(c.y()) - c.z() / 4) < 1e-9) continue;
+    ASSERT_EQ(grid.roi(i), inside) << i << " at camera-frame " << c.transpose();
+  }
 }
 
 TEST(RoiFrustum, BadArgumentsThrow) {

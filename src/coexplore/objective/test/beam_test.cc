@@ -248,8 +248,13 @@ TEST(BeamCsqmi, PlainFormulaKeepsClampedFreeCellsInformation) {
   for (int i = 0; i < 30; ++i) mu.push_back(0.1 * (i + 1));
   const double u = beam_csqmi(unknown, mu, 3.05, 0.1, 6.0, s);
   const double c = beam_csqmi(clamped, mu, 3.05, 0.1, 6.0, s);
-  EXPECT_NEAR(u, 0.591, 1e-3);
-  EXPECT_NEAR(c, 5.41, 1e-2);
+  // The values from the formula written plainly (0.591 and 5.41 bits), not
+  // remembered; "far more" is the claim.
+  EXPECT_NEAR(u, plain_banded_csqmi(unknown, mu, 3.05, 0.1, 6.0), 1e-9 * u);
+  EXPECT_NEAR(c, plain_banded_csqmi(clamped, mu, 3.05, 0.1, 6.0), 1e-9 * c);
+  EXPECT_GT(c, 9.0 * u);
+  // Certain-free cells (o = 0, what the objectives make of clamped ones) carry nothing.
+  EXPECT_EQ(beam_csqmi(std::vector<double>(30, 0.0), mu, 3.05, 0.1, 6.0, s), 0.0);
 }
 
 TEST(FastExp, BandKernelIsExactToRounding) {

@@ -326,9 +326,43 @@ TEST(Evaluate, MatchesTheSingleObjectives) {
   EXPECT_EQ(ev.csqmi, make("csqmi", g)->score(m, pose));
   EXPECT_EQ(ev.roi_csqmi, make("roi_csqmi", g)->score(m, pose));
   EXPECT_EQ(ev.oavi.oavi, make("oavi", g)->score(m, pose));
-  EXPECT_GT(ev.oavi.uncertainty, 0.0);
-  EXPECT_GT(ev.oavi.roi, 0.0);
-  EXPECT_GT(ev.oavi.proximity, 0.0);
+  // The single traversal against the objectives' definitions, ray by ray: the
+  // plain reference cast, each cell's o and H, the three-term CSQMI formula on
+  // all cells (CSQMI) and on the ROI cells alone (ROI-CSQMI), and beam_oavi.
+  const RayPattern rays = viewpoint_ray_pattern(p, DepthCamera::D455(5.0, 2), g);
+  const ClampRule rule = ClampRule::from(p, m.model());
+  double csqmi = 0, roi_csqmi = 0;
+  OaviTerms oavi;
+  CsqmiScratch scratch;
+  for (const Eigen::Vector3d& d : rays.directions) {
+    std::vector<RayCell> cells;
+    testing::cast_ray(g, pose.translation(), pose.linear() * d, p.max_range, cells);
+    std::vector<double> o, mu, roi_o, roi_mu;
+    std::vector<OaviCell> oc;
+    for (const RayCell& c : cells) {
+      const bool seen = m.observed(c.index);
+      const CellOccupancy occ = seen ? cell_occupancy(m.log_odds(c.index), rule) : CellOccupancy{0.5, 1.0};
+      o.push_back(occ.o);
+      mu.push_back(c.mu);
+      if (m.roi(c.index)) {
+        roi_o.push_back(occ.o);
+        roi_mu.push_back(c.mu);
+      }
+      oc.push_back({occ.o, occ.entropy, m.roi(c.index), seen, double(m.distance_data()[c.index])});
+    }
+    csqmi += beam_csqmi(o, mu, p.max_range, p.range_sigma, p.csqmi_band_sigmas, scratch);
+    roi_csqmi += beam_csqmi(roi_o, roi_mu, p.max_range, p.range_sigma, p.csqmi_band_sigmas, scratch);
+    oavi += beam_oavi(oc, p.alpha_roi, p.alpha_pa, p.max_range);
+  }
+  EXPECT_GT(csqmi, roi_csqmi);
+  EXPECT_GT(roi_csqmi, 0.0);
+  EXPECT_NEAR(ev.csqmi, csqmi, 1e-9 * csqmi);
+  EXPECT_NEAR(ev.roi_csqmi, roi_csqmi, 1e-9 * roi_csqmi);
+  EXPECT_NEAR(ev.oavi.oavi, oavi.oavi, 1e-9 * oavi.oavi);
+  EXPECT_NEAR(ev.oavi.uncertainty, oavi.uncertainty, 1e-9 * oavi.uncertainty);
+  EXPECT_NEAR(ev.oavi.roi, oavi.roi, 1e-9 * oavi.roi);
+  EXPECT_NEAR(ev.oavi.proximity, oavi.proximity, 1e-9 * oavi.proximity);
+  EXPECT_GT(oavi.uncertainty, 0.0);
 }
 
 }  // namespace

@@ -172,8 +172,10 @@ TEST(MotionPrimitive, RejectsBadArguments) {
   RobotState bad = s;
   bad.yaw = INFINITY;
   EXPECT_THROW(MotionPrimitive(bad, {0.5, 0, 0}, 1.0, 0.1), std::invalid_argument);
+  // The message names the bad value.
   try {
     MotionPrimitive(s, {0.5, 0, 0}, -2.0, 0.0);
+    ADD_FAILURE() << "a negative duration was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("-2"), std::string::npos) << e.what();
   }

@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <memory>
+#include <tbb/global_control.h>
 
+#include "coexplore/base/simd.h"
 #include "coexplore/objective/objective.h"
 #include "coexplore/planning/planner.h"
 #include "coexplore/planning/test/test_support.h"
@@ -88,9 +90,19 @@ TEST_F(HiddenRoiScene, RoiAwareObjectivesTurnLeftCsqmiDoesNot) {
   EXPECT_GT(best_side(csqmi, false), 1.05 * best_side(csqmi, true));
 }
 
+// The same plan, bit for bit, on one thread with the scalar code and on every
+// core with the AVX2 builds (where the CPU has them).
 TEST_F(HiddenRoiScene, RealObjectivesAreDeterministic) {
   for (const char* name : {"csqmi", "roi_csqmi", "oavi"}) {
-    const PlanResult a = plan_with(name), b = plan_with(name);
+    PlanResult a;
+    {
+      const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      const bool was = simd::set_avx2(false);
+      a = plan_with(name);
+      simd::set_avx2(was);
+    }
+    const tbb::global_control many(tbb::global_control::max_allowed_parallelism, 4);
+    const PlanResult b = plan_with(name);
     EXPECT_EQ(a.chosen, b.chosen) << name;
     for (size_t i = 0; i < a.candidates.size(); ++i) {
       if (a.candidates[i].scored()) {

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tbb/global_control.h>
 
+#include "coexplore/base/simd.h"
 #include "coexplore/planning/test/test_support.h"
 
 namespace coexplore {
@@ -205,7 +207,9 @@ TEST_F(PlannerTest, ScoresEveryFeasibleForwardPrimitiveOnly) {
     }
   }
   for (size_t i = r.num_forward; i < r.candidates.size(); ++i) EXPECT_FALSE(r.candidates[i].scored());
-  EXPECT_GE(r.planning_ms, 0.0);
+  // Measured (a plan takes time), not a limit.
+  EXPECT_GT(r.planning_ms, 0.0);
+  EXPECT_TRUE(std::isfinite(r.planning_ms));
 }
 
 TEST_F(PlannerTest, TiesGoToTheLowestIndex) {
@@ -229,7 +233,15 @@ TEST_F(PlannerTest, SameInputsSameChoice) {
   s.v_x = 0.5;
   s.yaw_rate = 0.1;
   const UnknownCountObjective obj;
-  const PlanResult a = Planner(geo, cfg).plan(partial, s, obj);
+  // One thread and the scalar code against every core and the AVX2 builds.
+  PlanResult a;
+  {
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    const bool was = simd::set_avx2(false);
+    a = Planner(geo, cfg).plan(partial, s, obj);
+    simd::set_avx2(was);
+  }
+  const tbb::global_control many(tbb::global_control::max_allowed_parallelism, 4);
   const PlanResult b = Planner(geo, cfg).plan(partial, s, obj);
   ASSERT_EQ(a.outcome, PlanOutcome::kBest);
   EXPECT_EQ(a.chosen, b.chosen);

@@ -172,7 +172,33 @@ TEST(Worlds, CaveIsDeterministicInItsSeed) {
   EXPECT_NE(a.mesh.vertices, c.mesh.vertices);
   EXPECT_EQ(a.name, "cave:5");
   EXPECT_EQ(load_world("cave:5").mesh.vertices, a.mesh.vertices);
-  EXPECT_EQ(fractal_noise({1.3, 2.7, -0.4}, 3, 4.0, 3), fractal_noise({1.3, 2.7, -0.4}, 3, 4.0, 3));
+}
+
+// The noise's construction, from its own parts: lattice values in [-1, 1]
+// blended with the smoothstep weight 3t^2 - 2t^3, octaves halving in amplitude
+// and wavelength, normalised by the amplitudes' sum.
+TEST(Worlds, FractalNoiseIsSmoothstepBlendedLatticeValues) {
+  const double w = 4.0;
+  const Eigen::Vector3d a = Eigen::Vector3d(2, 3, -1) * w, b = Eigen::Vector3d(3, 3, -1) * w;
+  const double fa = fractal_noise(a, 3, w, 1), fb = fractal_noise(b, 3, w, 1);
+  EXPECT_NE(fa, fb);
+  for (double t : {0.25, 0.5, 0.9}) {
+    const double s = t * t * (3 - 2 * t);
+    EXPECT_NEAR(fractal_noise(a + t * (b - a), 3, w, 1), (1 - s) * fa + s * fb, 1e-12) << t;
+  }
+  // Two octaves: (v(p / w) + v(2 p / w) / 2) / 1.5, the second octave on seed + 1000003.
+  const Eigen::Vector3d p(1.3, 2.7, -0.4);
+  EXPECT_NEAR(fractal_noise(p, 3, w, 2), (fractal_noise(p, 3, w, 1) + 0.5 * fractal_noise(p, 3 + 1000003, w / 2, 1)) / 1.5,
+              1e-12);
+  // In [-1, 1] and seed-dependent everywhere sampled.
+  int differ = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d q(0.37 * i, -0.61 * i, 0.13 * i);
+    const double v = fractal_noise(q, 3, 2.0, 3);
+    EXPECT_LE(std::abs(v), 1.0) << i;
+    differ += v != fractal_noise(q, 4, 2.0, 3);
+  }
+  EXPECT_GE(differ, 190);
 }
 
 TEST(Worlds, LevelSetOfASphereIsClosedAndRound) {

@@ -1,0 +1,36 @@
+# Fuzzing the readers. With COEXPLORE_FUZZ (clang): one libFuzzer binary per
+# target of targets.cc, the readers compiled from their sources with
+# -fsanitize=fuzzer-no-link,address,undefined (only the layers they need: the
+# map's ray walks are GCC-only code). Otherwise: the replay test, which runs the
+# committed regression inputs and seeds through the same targets.
+if(COEXPLORE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "COEXPLORE_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-16)")
+  endif()
+  set(src ${PROJECT_SOURCE_DIR}/src/coexplore)
+  set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_library(coexplore_fuzz_readers STATIC targets.cc
+    ${src}/base/config_file.cc ${src}/base/parse_util.cc ${src}/base/atomic_file.cc ${src}/base/simd.cc
+    ${src}/sensor/depth_camera.cc ${src}/map/grid_geometry.cc ${src}/map/occupancy_model.cc
+    ${src}/io/ply.cc ${src}/io/pcd.cc ${src}/io/depth_png.cc ${src}/io/observation.cc ${src}/io/pose_yaml.cc
+    ${src}/io/config.cc
+    ${src}/sim/world.cc ${src}/sim/mesh_io.cc ${src}/sim/triangle_mesh.cc ${src}/sim/builtin_worlds.cc
+    ${src}/sim/cave.cc ${src}/sim/ray_scene.cc)
+  target_include_directories(coexplore_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_compile_features(coexplore_fuzz_readers PUBLIC cxx_std_20)
+  target_compile_options(coexplore_fuzz_readers PUBLIC -fsanitize=fuzzer-no-link ${sanitizers} -ffp-contract=off)
+  target_link_libraries(coexplore_fuzz_readers PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
+                        coexplore::stb assimp::assimp embree TBB::tbb)
+  foreach(name ply pcd depth_png observation pose config world obj)
+    add_executable(fuzz_${name} fuzz_main.cc)
+    target_compile_definitions(fuzz_${name} PRIVATE COEXPLORE_FUZZ_TARGET="${name}")
+    target_link_libraries(fuzz_${name} PRIVATE coexplore_fuzz_readers)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${sanitizers})
+  endforeach()
+elseif(COEXPLORE_BUILD_TESTS)
+  add_executable(coexplore_fuzz_replay_test replay_test.cc targets.cc)
+  target_compile_options(coexplore_fuzz_replay_test PRIVATE -Wall -Wextra)
+  target_compile_definitions(coexplore_fuzz_replay_test PRIVATE COEXPLORE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(coexplore_fuzz_replay_test PRIVATE coexplore_sim coexplore_io GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(coexplore_fuzz_replay_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fuzz)
+endif()

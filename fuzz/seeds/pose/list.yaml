@@ -1,0 +1,3 @@
+position: [0.0, 0.0, 1.6]
+orientation: [1.0, 0.0, 0.0, 0.0]
+frame: body
