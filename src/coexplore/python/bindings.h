@@ -40,11 +40,14 @@ class MapData {
  public:
   /// An engine's map: `explorer` and `mutex` outlive this object.
   MapData(const Explorer& explorer, std::mutex& mutex);
-  /// A finished map owned here, built with `config`.
-  MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config);
+  /// A finished map owned here, built with `config` by an engine for `objective`.
+  MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config, const std::string& objective);
 
   const OccupancyGrid& grid() const { return *grid_; }
   const ExplorerConfig& config() const { return config_; }
+  /// Whether the grid's eq. 1 distances were kept up to date: the engine skips
+  /// them when its objective does not read them (ExplorerConfig::always_update_distance).
+  bool keeps_distance() const { return keeps_distance_; }
   const uint8_t* roi_data() const { return roi_.data(); }
   /// Copies the grid's ROI bit into roi (call with the engine locked).
   void refresh_roi();
@@ -58,6 +61,7 @@ class MapData {
   const OccupancyGrid* grid_;
   const Explorer* explorer_ = nullptr;
   ExplorerConfig config_;
+  bool keeps_distance_ = true;
   std::unique_ptr<std::mutex> own_mutex_;
   std::mutex* mutex_;
   std::vector<uint8_t> roi_;

@@ -96,6 +96,9 @@ void bind_config(py::module_& m) {
                              "Robot depth frames per second the planner's trajectory is sampled at.")
       .def_property_readonly("planning_rate_hz", [](const ExplorerConfig& c) { return c.planner.planning_rate_hz; },
                              "Plans per second.")
+      .def_readwrite("always_update_distance", &ExplorerConfig::always_update_distance,
+                     "Keep eq. 1's distances even when the engine's objective does not read them (so Map.distance "
+                     "and score_viewpoints(..., 'oavi') work on a CSQMI engine's map); off by default.")
       .def_property_readonly("robot_radius", [](const ExplorerConfig& c) { return c.planner.collision.robot_radius; },
                              "Radius of the sphere the collision check keeps clear (m).")
       .def("__repr__", [](const ExplorerConfig& c) {

@@ -20,6 +20,14 @@ std::string shape_text(const py::array& a) {
 
 std::string dtype_text(const py::array& a) { return py::str(a.dtype()).cast<std::string>(); }
 
+// Whether `a` holds values of type T in any byte order: dtype objects are
+// compared by kind and size, since an unpickled or byte-swapped float32 array
+// has a dtype equal to, but not the same object as, numpy's float32.
+template <typename T>
+bool holds(const py::array& a) {
+  return a.dtype().kind() == py::dtype::of<T>().kind() && a.dtype().itemsize() == py::ssize_t(sizeof(T));
+}
+
 // obj as an array; anything numpy cannot take as an array is a ValueError too.
 py::array as_array(py::handle obj, const char* what) {
   try {
@@ -106,12 +114,13 @@ Points::Points(py::handle obj, const char* what) {
     throw std::invalid_argument(fmt::format("{}: expected shape (N, 3), got {}", what, shape_text(array_)));
   }
   const size_t n = static_cast<size_t>(array_.shape(0));
-  const bool is_f32 = array_.dtype().is(py::dtype::of<float>());
-  if (!is_f32 && !array_.dtype().is(py::dtype::of<double>())) {
+  if (!holds<float>(array_) && !holds<double>(array_)) {
     throw std::invalid_argument(fmt::format("{}: expected float32 or float64, got dtype {}", what, dtype_text(array_)));
   }
   const bool aligned = reinterpret_cast<uintptr_t>(array_.data()) % alignof(float) == 0;
-  if (is_f32 && aligned && (array_.flags() & py::array::c_style)) {
+  // Only numpy's native float32 itself can be read in place.
+  const bool native_f32 = array_.dtype().is(py::dtype::of<float>());
+  if (native_f32 && aligned && (array_.flags() & py::array::c_style)) {
     // An N x 3 C-contiguous float32 array is N packed Vector3f: no copy.
     span_ = {reinterpret_cast<const Eigen::Vector3f*>(array_.data()), n};
     return;
@@ -131,12 +140,12 @@ DepthImage to_depth(py::handle obj, const PyCamera& camera, const char* what) {
                     shape_text(a)));
   }
   DepthImage image{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
-  if (a.dtype().is(py::dtype::of<uint16_t>())) {
+  if (holds<uint16_t>(a)) {
     // As the depth-PNG reader converts: float(units * scale).
     const auto u = py::array_t<uint16_t, py::array::c_style | py::array::forcecast>::ensure(a);
     for (size_t i = 0; i < image.depth.size(); ++i)
       image.depth[i] = static_cast<float>(u.data()[i] * camera.depth_scale);
-  } else if (a.dtype().is(py::dtype::of<float>())) {
+  } else if (holds<float>(a)) {
     const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
     std::copy(f.data(), f.data() + image.depth.size(), image.depth.begin());
   } else {

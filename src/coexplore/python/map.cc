@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "coexplore/io/map_writers.h"
+#include "coexplore/objective/objective.h"
 #include "coexplore/python/bindings.h"
 
 namespace coexplore::python {
@@ -18,13 +19,17 @@ MapData::MapData(const Explorer& explorer, std::mutex& mutex)
     : grid_(&explorer.map()),
       explorer_(&explorer),
       config_(explorer.config()),
+      keeps_distance_(config_.always_update_distance || explorer.objective().reads_distance()),
       mutex_(&mutex),
       roi_(static_cast<size_t>(explorer.map().num_cells()), 0) {}
 
-MapData::MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config)
+MapData::MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config, const std::string& objective)
     : owned_(std::move(grid)),
       grid_(owned_.get()),
       config_(std::move(config)),
+      keeps_distance_(config_.always_update_distance ||
+                      make_objective(objective, config_.objective, config_.map.robot.camera, grid_->geometry())
+                          ->reads_distance()),
       own_mutex_(std::make_unique<std::mutex>()),
       mutex_(own_mutex_.get()),
       roi_(static_cast<size_t>(grid_->num_cells()), 0) {
@@ -93,7 +98,8 @@ void bind_map(py::module_& m) {
       .def_property_readonly(
           "distance", [](py::object self) { return grid_view(data(self).grid().distance_data(), data(self).grid().geometry().dims(), self); },
           "float32 distance (m) from the cell centre to the nearest hit cell seen along a ray (eq. 1); inf "
-          "where none was.")
+          "where none was. Kept only by an engine whose objective reads it (OAVI) or with "
+          "always_update_distance; otherwise all inf.")
       .def(
           "state",
           [](const MapData& d) {

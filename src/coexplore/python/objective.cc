@@ -2,6 +2,8 @@
 // (the paper's 2D example).
 #include <optional>
 
+#include <fmt/format.h>
+
 #include "coexplore/base/config_file.h"
 #include "coexplore/experiments/heatmap2d.h"
 #include "coexplore/objective/objective.h"
@@ -36,6 +38,11 @@ void bind_objective(py::module_& m) {
           const ExplorerConfig& c = map.config();
           // Built as the engine builds its own, so the planner's scores are reproduced.
           const auto obj = make_objective(objective, c.objective, c.map.robot.camera, map.grid().geometry());
+          if (obj->reads_distance() && !map.keeps_distance())
+            throw std::invalid_argument(fmt::format(
+                "score_viewpoints: objective '{}' reads eq. 1's distances, which this map's engine did not keep "
+                "(its objective does not read them); use an 'oavi' engine or set always_update_distance",
+                objective));
           scores = score_viewpoints(*obj, map.grid(), viewpoints);
         }
         return scores_array(scores);

@@ -178,3 +178,18 @@ def test_bad_map_queries(seen):
     with pytest.raises(ValueError) as e:
         coexplore.score_viewpoints(m, "nope", [HUMAN_POSE])
     one_line(e, "nope")
+
+
+@pytest.mark.parametrize("cast", [
+    lambda c: c.astype(">f4"),                       # byte-swapped float32
+    lambda c: np.frombuffer(c.astype(np.float32).tobytes(), np.dtype("f4")).reshape(-1, 3),
+    lambda c: c.astype(np.float64)[:, :],            # float64, rounded to float32
+])
+def test_equal_dtypes_are_accepted(cast):
+    """A dtype equal to float32 but not numpy's own object (unpickled, byte-swapped)
+    fuses the same map as the native array."""
+    native = coexplore.Explorer(coexplore.load_config(EXAMPLE / "config.yaml"), "oavi")
+    native.add_human_view(0.0, HUMAN_POSE, points=CLOUD.astype(np.float32))
+    other = coexplore.Explorer(coexplore.load_config(EXAMPLE / "config.yaml"), "oavi")
+    other.add_human_view(0.0, HUMAN_POSE, points=cast(CLOUD.astype(np.float32)))
+    np.testing.assert_array_equal(other.map.log_odds, native.map.log_odds)

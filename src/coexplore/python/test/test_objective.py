@@ -59,6 +59,26 @@ def test_score_viewpoints_are_the_planners_scores(planned):
     assert np.all(np.isfinite(csqmi)) and not np.array_equal(csqmi, scores)
 
 
+def test_oavi_scores_need_a_map_that_keeps_distances(planned):
+    """A CSQMI engine skips eq. 1, so OAVI on its map is refused, not silently wrong;
+    with always_update_distance its map scores as the OAVI engine's."""
+    ex, plan = planned
+    poses = np.stack([c.end_pose for c in plan.candidates if c.feasible and not math.isnan(c.score)])
+    human = (read_observation_pose(EXAMPLE / "human.yaml"), read_ply_xyz(EXAMPLE / "human_cloud.ply"))
+    config = coexplore.load_config(EXAMPLE / "config.yaml")
+    csqmi = coexplore.Explorer(config, "csqmi")
+    csqmi.add_human_view(0.0, human[0], points=human[1])
+    assert np.isinf(csqmi.map.distance).all()
+    with pytest.raises(ValueError, match="reads eq. 1's distances"):
+        coexplore.score_viewpoints(csqmi.map, "oavi", poses)
+    config.always_update_distance = True
+    kept = coexplore.Explorer(config, "csqmi")
+    kept.add_human_view(0.0, human[0], points=human[1])
+    np.testing.assert_array_equal(kept.map.distance, ex.map.distance)
+    np.testing.assert_array_equal(coexplore.score_viewpoints(kept.map, "oavi", poses),
+                                  coexplore.score_viewpoints(ex.map, "oavi", poses))
+
+
 def test_heatmap2d_equals_the_cli_csvs(cli, tmp_path):
     maps = coexplore.heatmap2d()
     names = ["csqmi", "roi_csqmi", "uncertainty", "roi", "proximity", "oavi"]
