@@ -49,3 +49,23 @@ execute_process(COMMAND ${CLI} replay --config ${rec}/config.yaml --human ${rec}
 if(NOT rc EQUAL 1 OR NOT err MATCHES "a_file: exists and is not a directory")
   message(FATAL_ERROR "an output path that is a file: ${rc} ${err}")
 endif()
+
+# The default trial config (robot_extra_downsample 4) records too: the trial
+# then integrates every robot pixel the camera keeps, and replay repeats it.
+execute_process(COMMAND ${CLI} trial --env two_walls --objective oavi --seed 3 --duration 2 --out ${WORK}/trial_default
+                        --record ${WORK}/rec_default
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "robot_extra_downsample 4 -> 1")
+  message(FATAL_ERROR "trial --record with the default config (${rc}): ${out}${err}")
+endif()
+execute_process(COMMAND ${CLI} replay --config ${WORK}/rec_default/config.yaml --human ${WORK}/rec_default/human
+                        --robot ${WORK}/rec_default/robot --out ${WORK}/replay_default
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "replaying the default-config recording failed (${rc}): ${out}${err}")
+endif()
+without_plan_ms(${WORK}/replay_default/plans.csv got)
+without_plan_ms(${WORK}/trial_default/plans.csv want)
+if(NOT got STREQUAL want)
+  message(FATAL_ERROR "the replay chose otherwise than the default-config trial:\n${got}\nexpected:\n${want}")
+endif()

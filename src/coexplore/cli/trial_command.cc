@@ -35,6 +35,14 @@ void register_trial_command(CLI::App& app) {
     StudyConfig cfg = load_study_config_or_default(
         opt->config.empty() ? std::nullopt : std::optional<std::filesystem::path>(opt->config));
     if (duration->count() > 0) cfg.trial.duration_s = opt->duration;
+    if (!opt->record.empty() && cfg.trial.robot_sim.extra_downsample != 1) {
+      // A recording holds whole camera images, which cannot carry a subsampling
+      // of their pixels: the recorded trial integrates every downsampled pixel.
+      spdlog::warn("trial: --record integrates every robot pixel the camera's downsample keeps "
+                   "(trial.robot_extra_downsample {} -> 1): more rays, a slower trial and a different run",
+                   cfg.trial.robot_sim.extra_downsample);
+      cfg.trial.robot_sim.extra_downsample = 1;
+    }
     const World world = load_world(opt->env);
     spdlog::info("trial: {} / {} / seed {} for {} s", world.name, opt->objective, opt->seed, cfg.trial.duration_s);
     TrialOutcome o = run_trial(world, opt->objective, opt->seed, cfg.trial, opt->record);
