@@ -57,27 +57,32 @@ def test_every_function_has_a_docstring():
                     f"{name}.{member}"
 
 
-def released(call):
+def released(call, attempts=20):
     """True if another Python thread ran while `call` was inside C++. With a
     huge switch interval a thread gives up the GIL only by blocking or by
     releasing it, so the main thread can see the call unfinished only if the
-    call released it."""
-    entered, done = threading.Event(), []
+    call released it. A short call may end before the main thread is
+    scheduled, hence the attempts; a call holding the GIL fails every one."""
     old = sys.getswitchinterval()
     sys.setswitchinterval(1000.0)
     try:
-        def run():
-            entered.set()
-            call()
-            done.append(True)
-        t = threading.Thread(target=run)
-        t.start()
-        entered.wait()
-        seen_running = not done
-        t.join()
+        for _ in range(attempts):
+            entered, done = threading.Event(), []
+
+            def run():
+                entered.set()
+                call()
+                done.append(True)
+            t = threading.Thread(target=run)
+            t.start()
+            entered.wait()
+            seen_running = not done
+            t.join()
+            if seen_running:
+                return True
     finally:
         sys.setswitchinterval(old)
-    return seen_running
+    return False
 
 
 def test_long_calls_release_the_gil():
