@@ -55,7 +55,7 @@ endif()
 execute_process(COMMAND ${CLI} trial --env two_walls --objective oavi --seed 3 --duration 2 --out ${WORK}/trial_default
                         --record ${WORK}/rec_default
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0 OR NOT err MATCHES "robot_extra_downsample 4 -> 1")
+if(NOT rc EQUAL 0 OR NOT "${out}${err}" MATCHES "robot_extra_downsample 4 -> 1")
   message(FATAL_ERROR "trial --record with the default config (${rc}): ${out}${err}")
 endif()
 execute_process(COMMAND ${CLI} replay --config ${WORK}/rec_default/config.yaml --human ${WORK}/rec_default/human

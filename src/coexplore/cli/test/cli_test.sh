@@ -38,7 +38,7 @@ if [[ $SECTIONS == *contract* ]]; then
   expect_error missing_human "--human is required" "$CLI" map --config "$scene/config.yaml" --out m
   expect_error unknown_option "not expected: --bogus" "$CLI" map --config "$scene/config.yaml" \
     --human "$scene/human.yaml" --out m --bogus
-  expect_error unknown_command "unknown command 'explode' (commands: map, heatmap, trial, study, world)" "$CLI" explode
+  expect_error unknown_command "unknown command 'explode' (commands: map, heatmap, trial, study, world, replay)" "$CLI" explode
   expect_error no_command "A subcommand is required" "$CLI"
   expect_error seed_word "--seed: expected a whole number >= 0, got 'abc'" "$CLI" trial --env single_wall \
     --objective oavi --seed abc --out t

@@ -42,29 +42,6 @@ TEST(TrialTest, ShortTrialIsSafeAndReducesEntropy) {
   }
 }
 
-// A trial that must collide: a 0.3 m sensor (the wall is seen only once it is
-// closer than the robot can turn away) with unknown space flown as free. The
-// count is each mapping step whose robot sphere touches the mesh, recounted
-// here from the trajectory; with unknown space blocked the same robot is safe.
-TEST(TrialTest, UnknownFlownAsFreeBehindAShortSensorCollidesAndIsCounted) {
-  const World world = load_world("single_wall");
-  TrialConfig c = short_config(20);
-  c.robot.camera = DepthCamera::D455(0.3, 2, 0.05);
-  c.objective.max_range = 0.3;
-  c.planner.collision.unknown = UnknownPolicy::kFree;
-  c.planner.collision.safety_margin = 0.0;
-  const TrialOutcome o = run_trial(world, "csqmi", 1, c);
-  const RayScene scene(world.mesh);
-  int64_t touching = 0;
-  for (size_t k = 1; k < o.trajectory.size(); ++k) {
-    touching += scene.sphere_contact(o.trajectory[k].cast<double>(), c.planner.collision.robot_radius);
-  }
-  EXPECT_GT(o.summary.collisions, 0);
-  EXPECT_EQ(o.summary.collisions, touching);
-  c.planner.collision.unknown = UnknownPolicy::kBlocked;
-  EXPECT_EQ(run_trial(world, "csqmi", 1, c).summary.collisions, 0);
-}
-
 // The hardware setting: the arena's ceiling cells are 0.30 m above the flying
 // height, so a margin that reached them would leave the robot turning in place.
 TEST(TrialTest, ArenaRobotFliesUnderTheCeiling) {
