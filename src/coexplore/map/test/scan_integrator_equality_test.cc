@@ -1,0 +1,195 @@
+// ScanIntegrator against the previous integrator (legacy_scan_integrator.h),
+// bit for bit, on random scans built to hit the walk's corner cases: rays along
+// axes and cell faces, rays through grid vertices, origins on cell corners and
+// outside the grid, ends exactly on faces, no-return and zero-length rays,
+// returns outside the map and eq. 1 extensions leaving it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "coexplore/base/simd.h"
+#include "coexplore/map/scan_integrator.h"
+#include "coexplore/map/test/legacy_scan_integrator.h"
+
+namespace coexplore {
+namespace {
+
+using Points = std::vector<Eigen::Vector3f>;
+
+// A scan generator on one grid: a mixture of point kinds, each meant to put
+// a walk on a tie, a boundary or a special case.
+class ScanMaker {
+ public:
+  ScanMaker(const GridGeometry& g, uint64_t seed) : g_(g), rng_(seed) {}
+
+  // A grid point (cell corner) near the box, as a double exactly representable in float.
+  Eigen::Vector3d corner(int margin = 0) {
+    Eigen::Vector3d p;
+    for (int a = 0; a < 3; ++a) {
+      std::uniform_int_distribution<int> k(-margin, g_.dims()[a] + margin);
+      p[a] = g_.min()[a] + k(rng_) * g_.resolution();
+    }
+    return p;
+  }
+
+  Eigen::Vector3d origin() {
+    switch (pick(6)) {
+      case 0: return corner();                     // on a cell corner
+      case 1: {                                    // on a cell face
+        Eigen::Vector3d p = inside();
+        p.x() = corner().x();
+        return p;
+      }
+      case 2: return g_.center(g_.cell_of(inside()));  // a cell centre
+      case 3:
+      case 4: return inside();
+      default: return g_.max() + Eigen::Vector3d(0.7, -0.2, 0.4) * g_.resolution() * pick(3);  // may be outside
+    }
+  }
+
+  Points scan(const Eigen::Vector3d& o, int n, double max_range) {
+    Points pts;
+    const Eigen::Vector3f of = o.cast<float>();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int k = 0; k < n; ++k) {
+      Eigen::Vector3d dir = random_unit();
+      double r = uniform(0.0, 1.4 * max_range);
+      Eigen::Vector3d p;
+      switch (pick(14)) {
+        case 0: dir = Eigen::Vector3d::Zero(); dir[pick(3)] = pick(2) ? 1.0 : -1.0; p = o + r * dir; break;  // axis
+        case 1: dir[pick(3)] = 0.0; p = o + r * dir; break;                       // in a coordinate plane
+        case 2: p = corner(2); break;                                             // ends on a grid vertex
+        case 3: {                                                                 // through grid vertices
+          const int s = 1 + pick(4);
+          p = o + Eigen::Vector3d(s * sgn(), s * sgn(), (pick(2) ? s : 0) * sgn()) * g_.resolution();
+          break;
+        }
+        case 4: {                                                                 // ends on a face plane
+          p = o + r * dir;
+          const int a = pick(3);
+          p[a] = face(a, p);
+          break;
+        }
+        case 5: p = o + r * dir; p.x() = o.x(); break;                            // grazing along a face plane
+        case 6: p = o; break;                                                     // zero length
+        case 7: p = o + 1e-3 * dir; break;                                        // very short
+        case 8: p = o + (1.01 * max_range + 1e-3) * dir; break;                   // a simulated no-return
+        case 9: p = o + uniform(2.0, 6.0) * max_range * dir; break;               // far, often outside the map
+        case 10: pts.emplace_back(nan, of.y(), of.z()); continue;
+        case 11: p = o + max_range * dir; break;                                  // at max range
+        default: p = o + r * dir; break;
+      }
+      pts.push_back(p.cast<float>());
+    }
+    return pts;
+  }
+
+  int pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
+  double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
+
+ private:
+  Eigen::Vector3d inside() {
+    return g_.min() + (g_.max() - g_.min()).cwiseProduct(Eigen::Vector3d(uniform(0, 1), uniform(0, 1), uniform(0, 1)));
+  }
+  Eigen::Vector3d random_unit() {
+    std::normal_distribution<double> n(0.0, 1.0);
+    Eigen::Vector3d v(n(rng_), n(rng_), n(rng_));
+    return v.norm() > 1e-9 ? v.normalized() : Eigen::Vector3d::UnitX();
+  }
+  // The face plane of axis a nearest to p[a].
+  double face(int a, const Eigen::Vector3d& p) const {
+    return g_.min()[a] + std::round((p[a] - g_.min()[a]) / g_.resolution()) * g_.resolution();
+  }
+  double sgn() { return pick(2) ? 1.0 : -1.0; }
+
+  const GridGeometry& g_;
+  std::mt19937_64 rng_;
+};
+
+uint64_t bits(double x) {
+  uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+void expect_same_maps(const OccupancyGrid& a, const OccupancyGrid& b, const std::string& where) {
+  for (int64_t i = 0; i < a.num_cells(); ++i) {
+    ASSERT_EQ(a.log_odds(i), b.log_odds(i)) << where << " cell " << i;
+    ASSERT_EQ(a.observed(i), b.observed(i)) << where << " cell " << i;
+    ASSERT_EQ(a.roi(i), b.roi(i)) << where << " cell " << i;
+    const float da = a.distance(i), db = b.distance(i);
+    ASSERT_EQ(std::memcmp(&da, &db, sizeof da), 0) << where << " cell " << i << ": " << da << " vs " << db;
+  }
+}
+
+// Many scans from many poses into one pair of maps (so cells reach the clamps
+// and the distances their minima), on grids whose box is and is not aligned
+// with the resolution, in 3D and 2D, with and without eq. 1, on both builds.
+void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_per_scan) {
+  const bool default_avx2 = simd::use_avx2();
+  for (const bool avx2 : {true, false}) {
+    simd::set_avx2(avx2);
+    OccupancyGrid fast(g), ref(g);
+    for (int64_t i = 0; i < g.num_cells(); i += 3) {  // ROI cells, so the ROI sum is exercised
+      fast.set_roi(i, true);
+      ref.set_roi(i, true);
+    }
+    ScanIntegrator integ(g);
+    testing::LegacyScanIntegrator legacy(g);
+    ScanMaker make(g, seed);
+    Eigen::Vector3d o = make.origin();
+    int64_t hits = 0, missed = 0;
+    for (int s = 0; s < scans; ++s) {
+      if (s % 4 == 0) o = make.origin();  // a few scans from each pose, as a robot revisits
+      ScanOptions opt;
+      opt.max_range = make.uniform(0.5, 2.0) * g.resolution() * 8;
+      opt.update_distance = make.pick(3) != 0;
+      opt.distance_max = make.uniform(0.3, 3.0) * opt.max_range;
+      if (g.is_planar()) o.z() = g.min().z() + 0.5 * g.resolution();
+      Points pts = make.scan(o, points_per_scan, opt.max_range);
+      if (g.is_planar())
+        for (auto& p : pts) p.z() = static_cast<float>(o.z());
+      const ScanReport a = integ.integrate(fast, o, pts, opt);
+      const ScanReport b = legacy.integrate(ref, o, pts, opt);
+      const std::string where = "avx2 " + std::to_string(avx2) + " scan " + std::to_string(s);
+      ASSERT_EQ(a.rays, b.rays) << where;
+      ASSERT_EQ(a.hits, b.hits) << where;
+      ASSERT_EQ(a.no_return, b.no_return) << where;
+      ASSERT_EQ(a.skipped_nonfinite, b.skipped_nonfinite) << where;
+      ASSERT_EQ(a.cells_hit, b.cells_hit) << where;
+      ASSERT_EQ(a.cells_missed, b.cells_missed) << where;
+      ASSERT_EQ(bits(fast.map_entropy_bits()), bits(ref.map_entropy_bits())) << where;
+      ASSERT_EQ(bits(fast.roi_entropy_bits()), bits(ref.roi_entropy_bits())) << where;
+      if (s % 16 == 15 || s + 1 == scans) expect_same_maps(fast, ref, where);
+      if (::testing::Test::HasFatalFailure()) break;
+      hits += a.cells_hit;
+      missed += a.cells_missed;
+    }
+    // The scans did real work: many cells hit and missed, some at the clamps.
+    EXPECT_GT(hits, scans * 5);
+    EXPECT_GT(missed, scans * 20);
+    int64_t at_free_clamp = 0;
+    for (int64_t i = 0; i < g.num_cells(); ++i) at_free_clamp += fast.at_free_clamp(i);
+    EXPECT_GT(at_free_clamp, 5);
+  }
+  simd::set_avx2(default_avx2);
+}
+
+TEST(ScanIntegratorEquality, AlignedGrid3D) { run_equality(GridGeometry({-3, -2, -1}, {3, 2.5, 2}, 0.25), 1, 400, 600); }
+
+TEST(ScanIntegratorEquality, UnalignedGrid3D) {
+  run_equality(GridGeometry({-2.9, -2.05, -1.1}, {3.1, 2.3, 1.7}, 0.3), 2, 400, 600);
+}
+
+TEST(ScanIntegratorEquality, FineGrid3D) { run_equality(GridGeometry({-2, -2, -1}, {2, 2, 1}, 0.125), 3, 200, 800); }
+
+TEST(ScanIntegratorEquality, PlanarGrid) {
+  run_equality(GridGeometry::Planar({-3, -3}, {3, 3}, 0.25), 4, 400, 400);
+}
+
+}  // namespace
+}  // namespace coexplore
