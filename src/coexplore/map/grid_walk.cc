@@ -1,62 +1,154 @@
 #include "coexplore/map/grid_walk.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 #include "coexplore/base/simd.h"
+
+#if COEXPLORE_DISPATCH_AVX2
+#include <immintrin.h>
+#endif
 
 namespace coexplore {
 namespace {
 
-// Runs kWidth<F> steered walks; cell i of walk k goes to [i * stride + k] of
-// each array (stride = kWidth<F> for lanes).
-template <class F, bool kOffsets>
-[[gnu::always_inline]] inline walk::Mask<F> run_walks(const GridWalk* const* w, int64_t* idx, double* t,
-                                                      double* d2, size_t stride) {
-  walk::Lanes<F> lanes = walk::load_lanes<F>(w);
-  const walk::Mask<F> all = ~walk::Mask<F>{};
-  const F inf = walk::splat<F>(std::numeric_limits<double>::infinity());
-  return walk::run</*kSteer=*/true, kOffsets>(lanes, all, inf, [&](size_t n, const walk::Lanes<F>& l, F) {
-    simd::store_lanes(idx + n * stride, l.idx);
-    simd::store_lanes(t + n * stride, l.t_enter);
-    // Offsets are exact small integers held in doubles: d2 is exact too.
-    if constexpr (kOffsets) simd::store_lanes(d2 + n * stride, l.ox * l.ox + l.oy * l.oy + l.oz * l.oz);
-  });
+// One lane: the scalar build, for CPUs without AVX2 and for the last walks of a run.
+namespace one_lane {
+
+using F = double;
+
+[[gnu::always_inline]] inline double sqrt_lanes(double x) { return std::sqrt(x); }
+
+[[gnu::always_inline]] inline unsigned fresh_bits(const uint8_t* mark, int64_t idx, int64_t miss, uint8_t touched) {
+  return miss != 0 && mark[idx] < touched;
 }
 
-// One build per offsets setting: the loop without offsets keeps more of its
+[[gnu::always_inline]] inline unsigned lower_bits(const WalkTargets& out, int64_t idx, double d2, int64_t lower) {
+  return lower != 0 && out.table[static_cast<int>(d2)] < out.distance[idx];
+}
+
+#include "coexplore/map/scan_lanes.inc"
+
+}  // namespace one_lane
+
+#if COEXPLORE_DISPATCH_AVX2
+#pragma GCC push_options
+#pragma GCC target("avx2")
+// AVX2's four lanes: the cells' marks and distances are gathered, so that a
+// step costs no lane-by-lane loads unless a cell needs an update.
+namespace avx2_lanes {
+
+using F = simd::f64x4;
+
+[[gnu::always_inline]] inline F sqrt_lanes(F x) { return (F)_mm256_sqrt_pd((__m256d)x); }
+
+// A 64-bit lane mask as the 32-bit lane mask of a gather with 64-bit indices.
+[[gnu::always_inline]] inline __m128i narrow(simd::i64x4 m) {
+  return _mm256_castsi256_si128(_mm256_permutevar8x32_epi32((__m256i)m, _mm256_setr_epi32(0, 2, 4, 6, 0, 0, 0, 0)));
+}
+
+[[gnu::always_inline]] inline unsigned fresh_bits(const uint8_t* mark, simd::i64x4 idx, simd::i64x4 miss,
+                                                  uint8_t touched) {
+  const __m128i m = narrow(miss);
+  // Four bytes at each miss lane's cell (the marks are padded for it): the low one is its mark.
+  const __m128i got =
+      _mm256_mask_i64gather_epi32(_mm_setzero_si128(), reinterpret_cast<const int*>(mark), (__m256i)idx, m, 1);
+  const __m128i below = _mm_cmplt_epi32(_mm_and_si128(got, _mm_set1_epi32(0xFF)), _mm_set1_epi32(touched));
+  return static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(below, m))));
+}
+
+[[gnu::always_inline]] inline unsigned lower_bits(const WalkTargets& out, simd::i64x4 idx, simd::f64x4 d2,
+                                                  simd::i64x4 lower) {
+  const __m128 m = _mm_castsi128_ps(narrow(lower));
+  const __m128 d = _mm256_mask_i64gather_ps(_mm_setzero_ps(), out.distance, (__m256i)idx, m, 4);
+  const __m128 v = _mm_mask_i32gather_ps(_mm_setzero_ps(), out.table, _mm256_cvttpd_epi32((__m256d)d2), m, 4);
+  return static_cast<unsigned>(_mm_movemask_ps(_mm_and_ps(_mm_cmplt_ps(v, d), m)));
+}
+
+#include "coexplore/map/scan_lanes.inc"
+
+// One build per distance setting: without eq. 1 the loop keeps more of its
 // state in registers.
-template <bool kOffsets>
-COEXPLORE_TARGET_AVX2 void run_grid_walks4_avx2(const GridWalk* const (&w)[4], int64_t* idx, double* t,
-                                                double* d2, size_t (&count)[4]) {
-  const simd::i64x4 n = run_walks<simd::f64x4, kOffsets>(w, idx, t, d2, 4);
-  for (int k = 0; k < 4; ++k) count[k] = static_cast<size_t>(n[k]);
+template <bool kDistance>
+unsigned run(const WalkStart& s, const ScanRays& rays, size_t first, const WalkTargets& out, int64_t* const* fresh,
+             size_t* count) {
+  return run_lanes<kDistance, kDistance>(s, rays, first, out, fresh, count);
+}
+
+template <bool kDistance>
+int64_t find(const GridGeometry& g, const RaySetup& s, const Eigen::Vector3f* p, size_t n, const ScanRays& out) {
+  int64_t no_return = 0;
+  for (size_t k = 0; k < n; k += kLanes) no_return += find_lanes<kDistance>(g, s, p, out, k);
+  return no_return;
+}
+
+}  // namespace avx2_lanes
+#pragma GCC pop_options
+#endif
+
+// Walk k of a run of walks in its lane: unsteered unless eq. 1, and steered
+// when that went astray.
+void run_one(const WalkStart& start, const ScanRays& rays, size_t k, const WalkTargets& out, int64_t* const* fresh,
+             size_t* count) {
+  if (rays.kind[k] == RayKind::kHitAndDistance) {
+    one_lane::run_lanes<true, true>(start, rays, k, out, fresh, count);
+  } else if (one_lane::run_lanes<false, false>(start, rays, k, out, fresh, count) != 0) {
+    one_lane::run_lanes<false, true>(start, rays, k, out, fresh, count);
+  }
 }
 
 }  // namespace
 
-GridWalk make_grid_walk(const GridGeometry& g, const Eigen::Vector3d& start, const Eigen::Vector3d& end,
-                        const CellIndex& ref) {
-  const CellIndex last = g.cell_of(end);
-  return begin_voxel_walk(g, g.cell_of(start), start, end - start, &last, ref);
-}
-
-size_t run_grid_walk(const GridWalk& w, int64_t* idx, double* t, double* d2, size_t stride) {
-  const GridWalk* const one[1] = {&w};
-  const int64_t n = d2 != nullptr ? run_walks<double, true>(one, idx, t, d2, stride)
-                                  : run_walks<double, false>(one, idx, t, d2, stride);
-  return static_cast<size_t>(n);
-}
-
-void run_grid_walks4(const GridWalk* const (&w)[4], int64_t* idx, double* t, double* d2, size_t (&count)[4]) {
-  if (simd::use_avx2()) {
-    if (d2 != nullptr) {
-      run_grid_walks4_avx2<true>(w, idx, t, d2, count);
-    } else {
-      run_grid_walks4_avx2<false>(w, idx, t, d2, count);
-    }
-    return;
+WalkStart::WalkStart(const GridGeometry& g, const Eigen::Vector3d& s)
+    : start(s), cell(g.cell_of(s)), idx(g.linear(cell)), res(g.resolution()) {
+  const auto strides = g.strides();
+  for (int a = 0; a < 3; ++a) {
+    up[a] = g.min()[a] + (cell[a] + 1) * res - s[a];
+    down[a] = g.min()[a] + cell[a] * res - s[a];
+    stride[a] = strides[a];
   }
-  for (size_t k = 0; k < 4; ++k) count[k] = run_grid_walk(*w[k], idx + k, t + k, d2 ? d2 + k : nullptr, 4);
+}
+
+int64_t find_rays(const GridGeometry& g, const RaySetup& setup, std::span<const Eigen::Vector3f> points,
+                  const ScanRays& out) {
+  size_t k = 0;
+  int64_t no_return = 0;
+#if COEXPLORE_DISPATCH_AVX2
+  if (simd::use_avx2()) {
+    k = points.size() / avx2_lanes::kLanes * avx2_lanes::kLanes;
+    no_return = setup.distance ? avx2_lanes::find<true>(g, setup, points.data(), k, out)
+                               : avx2_lanes::find<false>(g, setup, points.data(), k, out);
+  }
+#endif
+  for (; k < points.size(); ++k) {
+    no_return += setup.distance ? one_lane::find_lanes<true>(g, setup, points.data(), out, k)
+                                : one_lane::find_lanes<false>(g, setup, points.data(), out, k);
+  }
+  return no_return;
+}
+
+void run_scan_walks(const WalkStart& start, const ScanRays& rays, size_t first, int n, const WalkTargets& out,
+                    size_t* fresh_count) {
+  int k = 0;
+#if COEXPLORE_DISPATCH_AVX2
+  if (simd::use_avx2()) {
+    for (; k + avx2_lanes::kLanes <= n; k += avx2_lanes::kLanes) {
+      bool distance = false;
+      for (int j = k; j < k + avx2_lanes::kLanes; ++j) distance |= rays.kind[first + j] == RayKind::kHitAndDistance;
+      const unsigned again = distance ? avx2_lanes::run<true>(start, rays, first + k, out, &out.fresh[k], &fresh_count[k])
+                                      : avx2_lanes::run<false>(start, rays, first + k, out, &out.fresh[k], &fresh_count[k]);
+      for (unsigned f = again; f != 0; f &= f - 1) {
+        const int j = k + __builtin_ctz(f);
+        one_lane::run_lanes<false, true>(start, rays, first + j, out, &out.fresh[j], &fresh_count[j]);
+      }
+    }
+  }
+#endif
+  for (; k < n; ++k) run_one(start, rays, first + k, out, &out.fresh[k], &fresh_count[k]);
 }
 
 }  // namespace coexplore

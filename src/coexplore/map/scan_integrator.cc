@@ -13,17 +13,15 @@
 namespace coexplore {
 namespace {
 
-// The fraction of the segment start -> end (start inside the grid) at which it
-// leaves the grid box.
-inline double exit_fraction(const GridGeometry& g, const Eigen::Vector3d& start, const Eigen::Vector3d& end) {
-  const Eigen::Vector3d d = end - start;
-  const Eigen::Vector3d lo = g.min(), hi = g.max();
-  double t = 1.0;
+// contains(p) and, when it holds, cell_of(p) into c, from one quotient per axis
+// (the same quotient both compute).
+inline bool cell_inside(const GridGeometry& g, const Eigen::Vector3d& p, CellIndex& c) {
   for (int a = 0; a < 3; ++a) {
-    if (d[a] > 0.0) t = std::min(t, (hi[a] - start[a]) / d[a]);
-    if (d[a] < 0.0) t = std::min(t, (lo[a] - start[a]) / d[a]);
+    const double q = (p[a] - g.min()[a]) / g.resolution();
+    if (!(q >= 0.0 && q < g.dims()[a])) return false;
+    c[a] = static_cast<int>(q);  // q >= 0: truncation is the floor
   }
-  return t;
+  return true;
 }
 
 }  // namespace
@@ -39,11 +37,10 @@ void ScanOptions::validate() const {
 }
 
 ScanIntegrator::ScanIntegrator(const GridGeometry& geometry)
-    : mark_(geometry.num_cells(), 0), dims_(geometry.dims()) {
-  const size_t walk_cells = 4 * max_grid_walk_cells(geometry);  // four walks, interleaved
-  walk_idx_.resize(walk_cells);
-  walk_t_.resize(walk_cells);
-  walk_d2_.resize(walk_cells);
+    // Three bytes past the last cell: the lanes gather four bytes a cell (grid_walk.cc).
+    : mark_(geometry.num_cells() + 3, 0),
+      dims_(geometry.dims()),
+      fresh_(kMaxWalks * max_grid_walk_cells(geometry)) {
   // res * |offset| for every integer offset inside the grid, indexed by the
   // squared offset: the same double sqrt as computing it per cell.
   const Eigen::Vector3d n = geometry.dims().cast<double>();
@@ -54,16 +51,15 @@ ScanIntegrator::ScanIntegrator(const GridGeometry& geometry)
   }
 }
 
-bool ScanIntegrator::begin_scan() {
-  if (++scan_ >= (1u << 31)) {  // wrap: forget old marks
+void ScanIntegrator::begin_scan() {
+  if (++scan_ > 127) {  // wrap: forget old marks
     std::fill(mark_.begin(), mark_.end(), 0);
     scan_ = 1;
   }
-  return true;
 }
 
 // One integrate() call: the scan's options and counters, the miss and
-// distance updates, and the queue that runs four walks at once.
+// distance updates, and the runs of walks that go in lanes.
 class ScanIntegrator::Pass {
  public:
   Pass(ScanIntegrator& in, OccupancyGrid& grid, const Eigen::Vector3d& origin, const ScanOptions& options)
@@ -71,34 +67,32 @@ class ScanIntegrator::Pass {
         grid_(grid),
         g_(grid.geometry()),
         origin_(origin),
-        origin_inside_(g_.contains(origin)),
+        start_(g_, origin),
         options_(options),
         distance_(options.update_distance),
-        touched_(in.scan_ << 1),
+        touched_(static_cast<uint8_t>(in.scan_ << 1)),
         l_hit_(options.model.l_hit()),
         l_miss_(options.model.l_miss()),
         table_(in.dist_table_.data()),
-        cell_distance_(grid.distance_data_mut()) {}
+        cell_distance_(grid.distance_data_mut()) {
+    targets_.mark = in.mark_.data();
+    targets_.touched = touched_;
+    targets_.distance = cell_distance_;
+    targets_.table = table_;
+    const size_t cap = in.fresh_.size() / kMaxWalks;
+    for (int k = 0; k < kMaxWalks; ++k) targets_.fresh[k] = in.fresh_.data() + k * cap;
+  }
 
   /// Pass 1: every real return marks its cell occupied, before any miss, so
   /// that a miss from another ray cannot pre-empt a hit.
   void mark_hits(std::span<const Eigen::Vector3f> points);
   /// Pass 2: the misses along every ray, and eq. 1 along the hit rays.
-  void clear_rays(std::span<const Eigen::Vector3f> points);
+  void clear_rays(size_t n);
   ScanReport report() const { return report_; }
 
  private:
-  // What a queued walk's cells are for.
-  enum class Use : uint8_t { kHitAndDistance, kHit, kClear };
-  struct Queued {
-    GridWalk walk;
-    Use use;
-    int64_t cell;  // the hit cell (kHitAndDistance) or the truncated end cell (kClear)
-    double t_hit;  // kHitAndDistance: the hit point's fraction of the walk
-  };
-
   void miss(int64_t idx) {
-    if ((in_.mark_[idx] >> 1) != in_.scan_) {
+    if (in_.mark_[idx] < touched_) {
       in_.mark_[idx] = touched_;
       grid_.add_log_odds(idx, l_miss_);
       ++report_.cells_missed;
@@ -109,53 +103,59 @@ class ScanIntegrator::Pass {
     float& d = cell_distance_[idx];
     d = std::min(d, table_[d2]);
   }
-  void hit_ray_with_distance(const Eigen::Vector3d& p, int64_t hit);
-  void hit_ray(const Eigen::Vector3d& p, int64_t hit);
-  void clear_ray(const Eigen::Vector3d& p);
-  void apply(const Queued& q, const int64_t* idx, const double* t, const double* d2, size_t n, size_t stride);
-  void enqueue(const Queued& q) {
-    queue_[queued_++] = q;
-    if (queued_ == 4) flush();
-  }
-  void flush();
+  Eigen::Vector3d end(size_t k) const { return {in_.end_[0][k], in_.end_[1][k], in_.end_[2][k]}; }
+  void traverse(size_t k);
+  void run_walks(size_t first, size_t n);
 
   ScanIntegrator& in_;
   OccupancyGrid& grid_;
   const GridGeometry& g_;
   const Eigen::Vector3d origin_;
-  const bool origin_inside_;
+  const WalkStart start_;  // the walks' common start: the origin
   const ScanOptions& options_;
   const bool distance_;
-  const uint32_t touched_;
+  const uint8_t touched_;
   const float l_hit_, l_miss_;
   const float* const table_;
   float* const cell_distance_;
+  WalkTargets targets_;
+  ScanRays rays_;
   ScanReport report_;
-  Queued queue_[4];
-  size_t queued_ = 0;
 };
 
 void ScanIntegrator::Pass::mark_hits(std::span<const Eigen::Vector3f> points) {
-  const uint32_t hit_mark = touched_ | 1u;
-  in_.ray_end_.assign(points.size(), RayEnd::kClear);
-  in_.hit_cell_.resize(points.size());
-  for (size_t k = 0; k < points.size(); ++k) {
-    const Eigen::Vector3d p = points[k].cast<double>();
-    if (!p.allFinite()) {
+  const uint8_t hit_mark = touched_ | 1u;
+  const size_t n = points.size();
+  in_.kind_.resize(n);
+  in_.fast_.resize(n);
+  in_.hit_.resize(n);
+  in_.t_hit_.resize(n);
+  for (int a = 0; a < 3; ++a) {
+    in_.end_[a].resize(n);
+    in_.last_[a].resize(n);
+    in_.hit_cell_[a].resize(n);
+  }
+  rays_ = {in_.kind_.data(),
+           in_.fast_.data(),
+           {in_.end_[0].data(), in_.end_[1].data(), in_.end_[2].data()},
+           {in_.last_[0].data(), in_.last_[1].data(), in_.last_[2].data()},
+           {in_.hit_cell_[0].data(), in_.hit_cell_[1].data(), in_.hit_cell_[2].data()},
+           in_.hit_.data(),
+           in_.t_hit_.data()};
+  const RaySetup setup{origin_, g_.contains(origin_), options_.max_range, distance_, options_.distance_max};
+  report_.no_return = find_rays(g_, setup, points, rays_);
+  for (size_t k = 0; k < n; ++k) {
+    const RayKind kind = in_.kind_[k];
+    if (kind == RayKind::kSkipped) {
       ++report_.skipped_nonfinite;
-      in_.ray_end_[k] = RayEnd::kSkipped;
       continue;
     }
     ++report_.rays;
-    if ((p - origin_).norm() > options_.max_range) {
-      ++report_.no_return;
-      continue;
-    }
-    if (!g_.contains(p)) continue;  // a return outside the bounded map: clear up to the border
-    const int64_t idx = g_.linear(g_.cell_of(p));
-    in_.ray_end_[k] = RayEnd::kHit;
-    in_.hit_cell_[k] = idx;
+    if (kind == RayKind::kClear) continue;  // no return, or a return outside the map: it only clears
+    const int64_t idx = g_.linear(CellIndex(in_.hit_cell_[0][k], in_.hit_cell_[1][k], in_.hit_cell_[2][k]));
+    in_.hit_[k] = idx;
     ++report_.hits;
+    if (kind == RayKind::kHit && distance_) lower(idx, 0);  // a zero-length ray: its cell is the hit
     if (in_.mark_[idx] != hit_mark) {
       in_.mark_[idx] = hit_mark;
       grid_.add_log_odds(idx, l_hit_);
@@ -164,133 +164,81 @@ void ScanIntegrator::Pass::mark_hits(std::span<const Eigen::Vector3f> points) {
   }
 }
 
-// The walk to a point always ends in floor(point) (see traverse_segment), so
-// "every visited cell but the last" is exactly OctoMap's computeRayKeys set.
-// The end cell of a hit ray carries this scan's hit mark and is skipped by the
-// mark test; the end cell of a truncated ray is skipped by index. Walks with
-// both ends inside the grid are queued and run four at a time, then applied in
-// ray order; a ray that needs the clipping walk flushes the queue first, so
-// every miss lands in the same order as one ray after the other (the entropy
-// sums see the same sequence).
-void ScanIntegrator::Pass::clear_rays(std::span<const Eigen::Vector3f> points) {
-  for (size_t k = 0; k < points.size(); ++k) {
-    const Eigen::Vector3d p = points[k].cast<double>();
-    switch (in_.ray_end_[k]) {
-      case RayEnd::kSkipped: break;
-      case RayEnd::kHit:
-        // One walk per hit ray, to d_max behind it when eq. 1 is on.
-        if (distance_ && (p - origin_).norm() > 0.0) hit_ray_with_distance(p, in_.hit_cell_[k]);
-        else hit_ray(p, in_.hit_cell_[k]);
-        break;
-      case RayEnd::kClear: clear_ray(p); break;
+// One walk per ray: to the point (a hit), to its truncation at max range or
+// to the grid border (a clearing ray), or to d_max behind the hit (eq. 1's
+// extended ray, METHOD.md §3). The walk to a point always ends in
+// floor(point) (see traverse_segment), so "every visited cell but the last"
+// is exactly OctoMap's computeRayKeys set. The end cell of a hit ray carries
+// this scan's hit mark and is skipped by the mark test; the end cell of a
+// truncated ray is its walk's last cell. Runs of walks with both ends inside
+// the grid go in lanes; each records the miss cells this scan has not
+// touched yet, and the records are applied in ray order (a cell two walks
+// record is updated by the first). A ray that needs the clipping walk ends
+// the run, so every miss lands in the same order as one ray after the other
+// (the entropy sums see the same sequence).
+void ScanIntegrator::Pass::clear_rays(size_t n) {
+  size_t first = 0;  // the run of fast walks [first, k)
+  for (size_t k = 0; k < n; ++k) {
+    if (in_.kind_[k] != RayKind::kSkipped && in_.fast_[k]) {
+      if (k + 1 - first == kMaxWalks) {
+        run_walks(first, kMaxWalks);
+        first = k + 1;
+      }
+      continue;
+    }
+    run_walks(first, k - first);
+    first = k + 1;
+    if (in_.kind_[k] != RayKind::kSkipped) traverse(k);
+  }
+  run_walks(first, n - first);
+}
+
+// The clipped walk of ray k: the origin is outside the grid, or the end is
+// and no cut before the border serves.
+void ScanIntegrator::Pass::traverse(size_t k) {
+  const Eigen::Vector3d e = end(k);
+  const int64_t hit = in_.hit_[k];
+  switch (in_.kind_[k]) {
+    case RayKind::kHitAndDistance: {
+      const CellIndex hc(in_.hit_cell_[0][k], in_.hit_cell_[1][k], in_.hit_cell_[2][k]);
+      const double t_hit = in_.t_hit_[k];
+      bool before = true;
+      traverse_segment(g_, origin_, e, [&](const CellIndex& c, int64_t idx, double t, double) {
+        if (before && (idx == hit || t >= t_hit)) before = false;
+        if (before) miss(idx);
+        lower(idx, static_cast<int>((c - hc).squaredNorm()));
+        return true;
+      });
+      break;
+    }
+    case RayKind::kHit:
+      traverse_segment(g_, origin_, e, [&](const CellIndex&, int64_t idx, double, double) {
+        miss(idx);
+        return true;
+      });
+      break;
+    default: {
+      // The cell holding the truncated end point itself is left alone.
+      CellIndex last;
+      const int64_t end_idx = cell_inside(g_, e, last) ? g_.linear(last) : -1;
+      traverse_segment(g_, origin_, e, [&](const CellIndex&, int64_t idx, double, double) {
+        if (idx != end_idx) miss(idx);
+        return true;
+      });
     }
   }
-  flush();
 }
 
-// One walk from the origin to d_max behind the hit (eq. 1's extended ray,
-// METHOD.md §3): the cells before the hit cell are misses, every cell gets
-// the distance.
-void ScanIntegrator::Pass::hit_ray_with_distance(const Eigen::Vector3d& p, int64_t hit) {
-  const Eigen::Vector3d ray = p - origin_;
-  const CellIndex hc = g_.cell_of(p);
-  const double extend = options_.distance_max / ray.norm();
-  const Eigen::Vector3d end = p + ray * extend;
-  double t_hit = 1.0 / (1.0 + extend);
-  // An extension leaving the grid is cut just before the border, so the fast
-  // walk serves it too (t rescaled to the cut segment).
-  double cut = 1.0;
-  if (origin_inside_ && !g_.contains(end)) {
-    cut = exit_fraction(g_, origin_, end) * (1.0 - 1e-9);
-    if (cut > t_hit && g_.contains(Eigen::Vector3d(origin_ + (end - origin_) * cut))) t_hit /= cut;
-    else cut = 0.0;
+// Runs the walks of rays first .. first + n - 1 and applies their records in
+// ray order: a cell recorded by two walks is updated by the first, and the
+// mark test skips it for the second.
+void ScanIntegrator::Pass::run_walks(size_t first, size_t n) {
+  if (n == 0) return;
+  size_t count[kMaxWalks];
+  run_scan_walks(start_, rays_, first, static_cast<int>(n), targets_, count);
+  for (size_t k = 0; k < n; ++k) {
+    for (size_t i = 0; i < count[k]; ++i) miss(targets_.fresh[k][i]);
   }
-  if (origin_inside_ && cut > 0.0) {
-    const Eigen::Vector3d stop = cut == 1.0 ? end : Eigen::Vector3d(origin_ + (end - origin_) * cut);
-    enqueue({make_grid_walk(g_, origin_, stop, hc), Use::kHitAndDistance, hit, t_hit});
-    return;
-  }
-  flush();
-  bool before = true;
-  traverse_segment(g_, origin_, end, [&](const CellIndex& c, int64_t idx, double t, double) {
-    if (before && (idx == hit || t >= t_hit)) before = false;
-    if (before) miss(idx);
-    lower(idx, static_cast<int>((c - hc).squaredNorm()));
-    return true;
-  });
-}
-
-void ScanIntegrator::Pass::hit_ray(const Eigen::Vector3d& p, int64_t hit) {
-  if (distance_) lower(hit, 0);  // a zero-length ray: its cell is the hit
-  if (origin_inside_) {
-    enqueue({make_grid_walk(g_, origin_, p, CellIndex::Zero()), Use::kHit, hit, 0.0});
-    return;
-  }
-  flush();
-  traverse_segment(g_, origin_, p, [&](const CellIndex&, int64_t idx, double, double) {
-    miss(idx);
-    return true;
-  });
-}
-
-// No return (or a return outside the map): clear up to the truncated end,
-// leaving the cell that holds the truncated end point itself.
-void ScanIntegrator::Pass::clear_ray(const Eigen::Vector3d& p) {
-  const Eigen::Vector3d ray = p - origin_;
-  const double range = ray.norm();
-  const double max_range = options_.max_range;
-  const Eigen::Vector3d end = range > max_range ? Eigen::Vector3d(origin_ + ray * (max_range / range)) : p;
-  const bool end_inside = g_.contains(end);
-  const int64_t end_idx = end_inside ? g_.linear(g_.cell_of(end)) : -1;
-  if (origin_inside_ && end_inside) {
-    enqueue({make_grid_walk(g_, origin_, end, CellIndex::Zero()), Use::kClear, end_idx, 0.0});
-    return;
-  }
-  flush();
-  traverse_segment(g_, origin_, end, [&](const CellIndex&, int64_t idx, double, double) {
-    if (idx != end_idx) miss(idx);
-    return true;
-  });
-}
-
-void ScanIntegrator::Pass::apply(const Queued& q, const int64_t* idx, const double* t, const double* d2, size_t n,
-                                 size_t stride) {
-  switch (q.use) {
-    case Use::kHitAndDistance:
-      // The cells before the hit cell are misses ("before" ends at the hit
-      // cell, or at the hit point's fraction should rounding step past it);
-      // every cell of the extended ray gets the distance.
-      for (size_t i = 0; i < n && idx[i * stride] != q.cell && t[i * stride] < q.t_hit; ++i) miss(idx[i * stride]);
-      for (size_t i = 0; i < n; ++i) lower(idx[i * stride], static_cast<int>(d2[i * stride]));
-      break;
-    case Use::kHit:
-      // The hit cell carries this scan's hit mark: the miss test skips it.
-      for (size_t i = 0; i < n; ++i) miss(idx[i * stride]);
-      break;
-    case Use::kClear:
-      for (size_t i = 0; i < n; ++i)
-        if (idx[i * stride] != q.cell) miss(idx[i * stride]);
-      break;
-  }
-}
-
-void ScanIntegrator::Pass::flush() {
-  int64_t* const w_idx = in_.walk_idx_.data();
-  double* const w_t = in_.walk_t_.data();
-  double* const w_d2 = in_.walk_d2_.data();
-  double* const d2 = distance_ ? w_d2 : nullptr;
-  if (queued_ == 4) {
-    const GridWalk* const w[4] = {&queue_[0].walk, &queue_[1].walk, &queue_[2].walk, &queue_[3].walk};
-    size_t count[4];
-    run_grid_walks4(w, w_idx, w_t, d2, count);
-    for (size_t lane = 0; lane < 4; ++lane) apply(queue_[lane], w_idx + lane, w_t + lane, w_d2 + lane, count[lane], 4);
-  } else {
-    for (size_t k = 0; k < queued_; ++k) {
-      const size_t n = run_grid_walk(queue_[k].walk, w_idx, w_t, d2, 1);
-      apply(queue_[k], w_idx, w_t, w_d2, n, 1);
-    }
-  }
-  queued_ = 0;
 }
 
 void ScanIntegrator::check_scan(const OccupancyGrid& grid, const Eigen::Vector3d& origin,
@@ -320,7 +268,7 @@ ScanReport ScanIntegrator::integrate(OccupancyGrid& grid, const Eigen::Vector3d&
   begin_scan();
   Pass pass(*this, grid, origin, options);
   pass.mark_hits(points);
-  pass.clear_rays(points);
+  pass.clear_rays(points.size());
   return pass.report();
 }
 

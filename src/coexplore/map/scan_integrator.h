@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "coexplore/map/grid_walk.h"
 #include "coexplore/map/occupancy_grid.h"
 #include "coexplore/map/occupancy_model.h"
 
@@ -53,21 +54,24 @@ class ScanIntegrator {
 
  private:
   class Pass;  // one integrate() call (scan_integrator.cc)
-  // What pass 1 found at a point: skipped (not finite), a hit, or a ray that only clears.
-  enum class RayEnd : uint8_t { kSkipped, kHit, kClear };
 
   void check_scan(const OccupancyGrid& grid, const Eigen::Vector3d& origin, const ScanOptions& options) const;
-  bool begin_scan();
-  std::vector<uint32_t> mark_;  // (scan id << 1) | is_hit for cells touched this scan
-  CellIndex dims_;              // the grid shape everything below is sized for
-  std::vector<RayEnd> ray_end_;    // per point of the scan
-  std::vector<int64_t> hit_cell_;  // per point: its cell, where ray_end_ is kHit
-  std::vector<float> dist_table_;  // res * sqrt(k) for squared integer offsets k
-  // Four walks' cells, interleaved (run_grid_walks4): index, entry fraction, squared offset.
-  std::vector<int64_t> walk_idx_;
-  std::vector<double> walk_t_;
-  std::vector<double> walk_d2_;
-  uint32_t scan_ = 0;
+  void begin_scan();
+  // Per cell: 2 s for a miss and 2 s + 1 for a hit in scan s (1 .. 127; the
+  // marks are cleared when s wraps), so a cell was touched this scan iff its
+  // mark is >= 2 s. One byte a cell keeps the array in the cache.
+  std::vector<uint8_t> mark_;
+  CellIndex dims_;                  // the grid shape everything below is sized for
+  // Pass 1's per-point results (find_rays): the ScanRays arrays.
+  std::vector<RayKind> kind_;
+  std::vector<uint8_t> fast_;
+  std::vector<double> end_[3];
+  std::vector<int32_t> last_[3], hit_cell_[3];
+  std::vector<int64_t> hit_;
+  std::vector<double> t_hit_;
+  std::vector<float> dist_table_;   // res * sqrt(k) for squared integer offsets k
+  std::vector<int64_t> fresh_;      // a batch's untouched miss cells (run_scan_walks)
+  uint8_t scan_ = 0;
 };
 
 }  // namespace coexplore

@@ -209,8 +209,8 @@ template <class V>
 
 /// The vector (or scalar) V whose lane k is get(*w[k]), built in one
 /// expression: lane-by-lane stores would go through memory.
-template <class V, class Get>
-[[gnu::always_inline]] inline V gather(const VoxelWalk* const* w, Get get) {
+template <class V, class S, class Get>
+[[gnu::always_inline]] inline V gather(const S* const* w, Get get) {
   if constexpr (std::is_arithmetic_v<V>) {
     return static_cast<V>(get(*w[0]));
   } else {

@@ -1,0 +1,254 @@
+// The scan integrator's lane code (grid_walk.h), written once and built once
+// per lane width by grid_walk.cc: one lane (F = double) and, under #pragma GCC
+// target, AVX2's four (F = simd::f64x4). The includer defines F and the parts
+// that need instructions of their own to stay out of memory: sqrt_lanes(x),
+// fresh_bits (bit k: lane k is a miss whose cell's mark is below `touched`)
+// and lower_bits (bit k: eq. 1 lowers lane k's cell), both with gathers.
+
+using M = walk::Mask<F>;
+inline constexpr int kLanes = walk::kWidth<F>;
+
+// The lanes V{get(0), ..., get(kLanes - 1)}, or get(0) for one lane.
+template <class V, class Get, size_t... K>
+[[gnu::always_inline]] inline V lanes_of(Get get, std::index_sequence<K...>) {
+  if constexpr (std::is_arithmetic_v<V>) {
+    return get(0);
+  } else {
+    return V{get(K)...};
+  }
+}
+template <class V, class Get>
+[[gnu::always_inline]] inline V lanes_of(Get get) {
+  return lanes_of<V>(get, std::make_index_sequence<kLanes>());
+}
+
+// Per lane |v|, for 64-bit integer lanes.
+[[gnu::always_inline]] inline M abs_lanes(M v) { return (v ^ (v >> 63)) - (v >> 63); }
+
+// 32-bit integer lanes, for cell coordinates.
+using I32 = std::conditional_t<kLanes == 1, int32_t, int32_t __attribute__((vector_size(4 * kLanes)))>;
+
+// Lane conversions (truncating, for values that fit).
+template <class To, class From>
+[[gnu::always_inline]] inline To convert(From v) {
+  if constexpr (kLanes == 1) {
+    return static_cast<To>(v);
+  } else {
+    return __builtin_convertvector(v, To);
+  }
+}
+
+// Stores the lanes of v at p[0 .. kLanes).
+template <class T, class V>
+[[gnu::always_inline]] inline void store(T* p, V v) {
+  static_assert(sizeof(V) == kLanes * sizeof(T));
+  std::memcpy(p, &v, sizeof v);
+}
+
+// A cell: its coordinates in 64-bit lanes, and the lanes where it is in the grid.
+struct Cells {
+  M c[3];
+  M inside;
+};
+
+// GridGeometry::contains(x) per lane and, where it holds, cell_of(x) (0
+// elsewhere): the one quotient per axis both compute.
+[[gnu::always_inline]] inline Cells cells_of(const GridGeometry& g, const F (&x)[3]) {
+  Cells r;
+  r.inside = ~M{};
+  for (int a = 0; a < 3; ++a) {
+    const F q = (x[a] - g.min()[a]) / g.resolution();
+    const M in = walk::le(F{}, q) & walk::lt(q, walk::splat<F>(g.dims()[a]));
+    r.inside &= in;
+    // q >= 0: truncation is the floor.
+    r.c[a] = convert<M>(convert<I32>(walk::select<F>(in, q, F{})));
+  }
+  return r;
+}
+
+// Per lane m ? a : b, for integer lanes.
+[[gnu::always_inline]] inline M pick(M m, M a, M b) { return m ? a : b; }
+
+// Pass 1 for points [k0, k0 + kLanes): the integrator's rules, every branch
+// computed in every lane and the lane's own chosen. Returns the lanes' number
+// of no-returns.
+template <bool kDistance>
+[[gnu::always_inline]] inline int64_t find_lanes(const GridGeometry& g, const RaySetup& s, const Eigen::Vector3f* p,
+                                                 const ScanRays& out, size_t k0) {
+  F pt[3], ray[3];
+  M finite = ~M{};
+  for (int a = 0; a < 3; ++a) {
+    pt[a] = lanes_of<F>([&](size_t k) { return static_cast<double>(p[k0 + k][a]); });
+    finite &= walk::as_mask(pt[a] - pt[a] == F{});  // inf - inf and NaN are NaN
+    ray[a] = pt[a] - s.origin[a];
+  }
+  const F r = sqrt_lanes((ray[0] * ray[0] + ray[1] * ray[1]) + ray[2] * ray[2]);  // Eigen's norm(), in its order
+  const M far = finite & walk::lt(walk::splat<F>(s.max_range), r);
+  const Cells hc = cells_of(g, pt);
+  const M hit = finite & ~far & hc.inside;
+  // A clearing ray ends at the point or, beyond max range, at its truncation.
+  const F scale = walk::splat<F>(s.max_range) / r;
+  F end[3];
+  for (int a = 0; a < 3; ++a) end[a] = walk::select<F>(far, s.origin[a] + ray[a] * scale, pt[a]);
+  Cells last = cells_of(g, end);
+  M fast = (s.origin_inside ? finite : M{}) & (hit | last.inside);
+  M dist{};
+  F t_hit{};
+  if constexpr (kDistance) {
+    // Eq. 1: extended by d_max; an extension leaving the grid is cut just
+    // before the border (t rescaled to the cut segment), unless that cut
+    // point is not past the hit or not inside: then it is clipped.
+    dist = hit & walk::lt(F{}, r);
+    const F extend = walk::splat<F>(s.distance_max) / r;
+    F e[3], d[3], stop[3];
+    for (int a = 0; a < 3; ++a) {
+      e[a] = pt[a] + ray[a] * extend;
+      d[a] = e[a] - s.origin[a];
+    }
+    const Cells e_cell = cells_of(g, e);
+    F exit = walk::splat<F>(1.0);  // the fraction of origin -> e at which it leaves the grid
+    for (int a = 0; a < 3; ++a) {
+      const double hi = g.max()[a], lo = g.min()[a];
+      exit = walk::select<F>(walk::lt(F{}, d[a]), walk::min_lanes((hi - s.origin[a]) / d[a], exit), exit);
+      exit = walk::select<F>(walk::lt(d[a], F{}), walk::min_lanes((lo - s.origin[a]) / d[a], exit), exit);
+    }
+    const F cut = exit * (1.0 - 1e-9);
+    for (int a = 0; a < 3; ++a) stop[a] = s.origin[a] + d[a] * cut;
+    const Cells stop_cell = cells_of(g, stop);
+    t_hit = walk::splat<F>(1.0) / (walk::splat<F>(1.0) + extend);
+    const M cuts = (s.origin_inside ? ~M{} : M{}) & ~e_cell.inside & walk::lt(t_hit, cut) & stop_cell.inside;
+    t_hit = walk::select<F>(cuts, t_hit / cut, t_hit);
+    for (int a = 0; a < 3; ++a) {
+      end[a] = walk::select<F>(dist, walk::select<F>(cuts, stop[a], e[a]), end[a]);
+      last.c[a] = pick(dist, pick(cuts, stop_cell.c[a], e_cell.c[a]), last.c[a]);
+    }
+    fast = pick(dist, (s.origin_inside ? ~M{} : M{}) & (e_cell.inside | cuts), fast);
+  }
+  // A hit (without eq. 1) walks to the point, in its cell.
+  for (int a = 0; a < 3; ++a) {
+    const M plain = hit & ~dist;
+    end[a] = walk::select<F>(plain, pt[a], end[a]);
+    last.c[a] = pick(plain, hc.c[a], last.c[a]);
+    store(out.end[a] + k0, end[a]);
+    store(out.last[a] + k0, convert<I32>(last.c[a]));
+    store(out.hit_cell[a] + k0, convert<I32>(hc.c[a]));
+  }
+  store(out.t_hit + k0, t_hit);
+  const M kind = pick(finite, pick(dist, M{} + int64_t(RayKind::kHitAndDistance),
+                                   pick(hit, M{} + int64_t(RayKind::kHit), M{} + int64_t(RayKind::kClear))),
+                      M{} + int64_t(RayKind::kSkipped));
+  int64_t no_return = 0;
+  for (int k = 0; k < kLanes; ++k) {
+    out.kind[k0 + k] = static_cast<RayKind>(walk::get_lane(kind, k));
+    out.fast[k0 + k] = walk::get_lane(fast, k) != 0;
+    no_return += walk::get_lane(far, k) != 0;
+  }
+  return no_return;
+}
+
+// Rays first .. first + kLanes - 1 as walks in lanes, each before its first
+// step: bit for bit begin_voxel_walk's fields.
+[[gnu::always_inline]] inline walk::Lanes<F> build_lanes(const WalkStart& s, const ScanRays& rays, size_t first) {
+  const F inf = walk::splat<F>(std::numeric_limits<double>::infinity());
+  F t[3], dt[3], off[3], step[3];
+  M di[3], left[3];
+  for (int a = 0; a < 3; ++a) {
+    const F d = lanes_of<F>([&](size_t k) { return rays.end[a][first + k]; }) - s.start[a];
+    const M pos = walk::lt(F{}, d), neg = walk::lt(d, F{});
+    left[a] = abs_lanes(lanes_of<M>([&](size_t k) { return int64_t(rays.last[a][first + k]); }) - s.cell[a]);
+    t[a] = walk::select<F>(pos, walk::splat<F>(s.up[a]), walk::splat<F>(s.down[a])) / d;
+    dt[a] = walk::select<F>(pos, walk::splat<F>(s.res), walk::splat<F>(-s.res)) / d;
+    const M none = ~(pos | neg);  // d = 0: no crossing on this axis
+    t[a] = walk::select<F>(none | walk::as_mask(left[a] == 0), inf, t[a]);
+    dt[a] = walk::select<F>(none, inf, dt[a]);
+    di[a] = (pos & s.stride[a]) | (neg & -s.stride[a]);
+    step[a] = walk::select<F>(pos, walk::splat<F>(1.0), walk::select<F>(neg, walk::splat<F>(-1.0), F{}));
+    off[a] = lanes_of<F>([&](size_t k) { return double(s.cell[a] - rays.hit_cell[a][first + k]); });
+  }
+  walk::Lanes<F> l;
+  l.tx = t[0], l.ty = t[1], l.tz = t[2];
+  l.dtx = dt[0], l.dty = dt[1], l.dtz = dt[2];
+  l.dix = di[0], l.diy = di[1], l.diz = di[2];
+  l.lx = left[0], l.ly = left[1], l.lz = left[2];
+  l.idx = M{} + s.idx;
+  l.t_enter = F{};
+  l.ox = off[0], l.oy = off[1], l.oz = off[2];
+  l.sx = step[0], l.sy = step[1], l.sz = step[2];
+  return l;
+}
+
+// Runs the walks of rays first .. first + kLanes - 1, lane k into fresh[k]
+// (count[k] cells), and returns the mask of the lanes to run again steered (bit
+// k: lane k). A walk of L crossings has L + 1 cells, so lane k is active while
+// the step count n <= L_k; a lane that has ended steps on with the others but
+// touches no memory.
+//
+// kSteer is the walk of voxel_walk.h. Without it an axis counts its
+// crossings but goes on after its last, which saves the per-step test:
+// before that it makes the steered walk's choices (its time is the same, and
+// an axis the steered walk has stopped is not chosen), and if it ever chose
+// such an axis it ends with too many crossings on it and too few on another.
+// So a lane whose counts do not end at zero is run again steered; nothing it
+// recorded is kept. Eq. 1 lowers distances as it goes, so it walks steered.
+template <bool kDistance, bool kSteer>
+[[gnu::always_inline]] inline unsigned run_lanes(const WalkStart& s, const ScanRays& rays, size_t first,
+                                                 const WalkTargets& out, int64_t* const* fresh, size_t* count) {
+  static_assert(kSteer || !kDistance);
+  walk::Lanes<F> l = build_lanes(s, rays, first);
+  const M last_n = l.lx + l.ly + l.lz;
+  int64_t steps = 0;
+  for (int k = 0; k < kLanes; ++k) steps = std::max<int64_t>(steps, walk::get_lane(last_n, k));
+  const auto kind_is = [&](RayKind kind) {
+    return lanes_of<M>([&](size_t k) { return -int64_t(rays.kind[first + k] == kind); });
+  };
+  const M clear = kind_is(RayKind::kClear);
+  [[maybe_unused]] const M dist = kind_is(RayKind::kHitAndDistance);
+  [[maybe_unused]] const M hit = lanes_of<M>([&](size_t k) { return rays.hit[first + k]; });
+  [[maybe_unused]] const F t_hit = lanes_of<F>([&](size_t k) { return rays.t_hit[first + k]; });
+  const F inf = walk::splat<F>(std::numeric_limits<double>::infinity());
+  M before = ~M{};  // kHitAndDistance: still before the hit
+  M tail = M{};     // !kSteer: the lanes' counts at their last cell (all 0 unless astray)
+  // Cells left after this one (< 0: ended), and the same less one for a
+  // kClear walk, whose last cell is no miss: a cell is a miss where >= 0.
+  M left = last_n, miss_left = last_n + clear;
+  size_t n_fresh[kLanes] = {};
+  for (int64_t n = 0;; ++n, left -= 1, miss_left -= 1) {
+    const walk::Crossing<F> c = walk::next_crossing(l);
+    // Before the hit: up to the hit cell, or the hit point's fraction should
+    // rounding step past it; once ended it stays ended.
+    if constexpr (kDistance) before &= ~dist | (walk::as_mask(l.idx != hit) & walk::lt(l.t_enter, t_hit));
+    const M miss = before & ~walk::negative(miss_left);
+    for (unsigned f = fresh_bits(out.mark, l.idx, miss, out.touched); f != 0; f &= f - 1) {
+      const int k = __builtin_ctz(f);
+      fresh[k][n_fresh[k]++] = walk::get_lane(l.idx, k);
+    }
+    if constexpr (kDistance) {
+      // Eq. 1: d_i = min(d_i, res * |offset from the hit cell|). Offsets are
+      // exact small integers held in doubles: so is their square. Two lanes
+      // in one cell each take the smaller value.
+      const F d2 = l.ox * l.ox + l.oy * l.oy + l.oz * l.oz;
+      for (unsigned f = lower_bits(out, l.idx, d2, ~walk::negative(left) & dist); f != 0; f &= f - 1) {
+        const int k = __builtin_ctz(f);
+        float& d = out.distance[walk::get_lane(l.idx, k)];
+        d = std::min(d, out.table[static_cast<int>(walk::get_lane(d2, k))]);
+      }
+    }
+    if constexpr (!kSteer) tail |= walk::as_mask(left == 0) & (l.lx | l.ly | l.lz);
+    if (n == steps) break;
+    if constexpr (kSteer) {
+      walk::step</*kSteer=*/true, kDistance>(l, c, inf);
+    } else {
+      l.tx = walk::select<F>(c.ax, l.tx + l.dtx, l.tx);
+      l.ty = walk::select<F>(c.ay, l.ty + l.dty, l.ty);
+      l.tz = walk::select<F>(c.az, l.tz + l.dtz, l.tz);
+      l.lx += c.ax, l.ly += c.ay, l.lz += c.az;
+      l.idx += c.ax ? l.dix : (c.ay ? l.diy : l.diz);  // exactly one axis crosses
+    }
+  }
+  unsigned again = 0;
+  for (int k = 0; k < kLanes; ++k) {
+    count[k] = n_fresh[k];
+    again |= unsigned(walk::get_lane(tail, k) != 0) << k;
+  }
+  return again;
+}
