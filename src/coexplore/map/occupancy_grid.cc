@@ -19,14 +19,14 @@ void OccupancyGrid::set_log_odds(int64_t i, float l) {
   flags_[i] |= kObserved;
   if (l == old) return;
   log_odds_[i] = l;
-  const double dh = binary_entropy_log_odds(l) - binary_entropy_log_odds(old);
+  const double dh = entropy(l) - entropy(old);
   map_entropy_ += dh;
   if (flags_[i] & kRoi) roi_entropy_ += dh;
 }
 
 void OccupancyGrid::set_roi(int64_t i, bool in_roi) {
   if (in_roi == bool(flags_[i] & kRoi)) return;
-  const double h = binary_entropy_log_odds(log_odds_[i]);
+  const double h = entropy(log_odds_[i]);
   const Eigen::Matrix<int64_t, 3, 1> c = geom_.cell(i).cast<int64_t>();
   if (in_roi) {
     flags_[i] |= kRoi;

@@ -2,7 +2,9 @@
 // The shared map of the paper (section III-A): per cell, occupancy log-odds,
 // the ROI flag and the distance to the nearest observed obstacle.
 
+#include <array>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -91,6 +93,24 @@ class OccupancyGrid {
   static constexpr uint8_t kObserved = 1;
   static constexpr uint8_t kRoi = 2;
 
+  // binary_entropy_log_odds(l), remembered for the last log-odds values seen
+  // (direct-mapped by the float's bits): the same function of the same value,
+  // so the running sums keep their bits, without two exp and two log1p per
+  // update. The values a scan writes are few (the clamps and the sums of a
+  // few hits and misses).
+  double entropy(float l) {
+    uint32_t bits;
+    std::memcpy(&bits, &l, sizeof bits);
+    Entropy& e = entropy_cache_[(bits * 2654435761u) >> (32 - kEntropyCacheBits)];
+    if (e.bits != bits) e = {bits, binary_entropy_log_odds(l)};
+    return e.h;
+  }
+  struct Entropy {
+    uint32_t bits = 0xFFFFFFFFu;  // a NaN's: no log-odds has it
+    double h = 0.0;
+  };
+  static constexpr int kEntropyCacheBits = 10;
+
   GridGeometry geom_;
   OccupancyModel model_;
   float l_min_, l_max_;
@@ -102,6 +122,7 @@ class OccupancyGrid {
   double roi_entropy_ = 0.0;
   int64_t roi_cells_ = 0;
   Eigen::Matrix<int64_t, 3, 1> roi_index_sum_ = Eigen::Matrix<int64_t, 3, 1>::Zero();
+  std::array<Entropy, size_t{1} << kEntropyCacheBits> entropy_cache_{};
 };
 
 }  // namespace coexplore
