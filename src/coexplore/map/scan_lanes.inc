@@ -66,6 +66,13 @@ struct Cells {
   return r;
 }
 
+// Whether any lane of m is set.
+[[gnu::always_inline]] inline bool any_lane(M m) {
+  for (int k = 0; k < kLanes; ++k)
+    if (walk::get_lane(m, k) != 0) return true;
+  return false;
+}
+
 // Per lane m ? a : b, for integer lanes.
 [[gnu::always_inline]] inline M pick(M m, M a, M b) { return m ? a : b; }
 
@@ -87,10 +94,15 @@ template <bool kDistance>
   const Cells hc = cells_of(g, pt);
   const M hit = finite & ~far & hc.inside;
   // A clearing ray ends at the point or, beyond max range, at its truncation.
-  const F scale = walk::splat<F>(s.max_range) / r;
-  F end[3];
-  for (int a = 0; a < 3; ++a) end[a] = walk::select<F>(far, s.origin[a] + ray[a] * scale, pt[a]);
-  Cells last = cells_of(g, end);
+  // (Each part below runs only where some lane needs it: lanes that do not
+  // take it keep what they had, so the result is the same.)
+  F end[3] = {pt[0], pt[1], pt[2]};
+  Cells last = hc;
+  if (any_lane(far)) {
+    const F scale = walk::splat<F>(s.max_range) / r;
+    for (int a = 0; a < 3; ++a) end[a] = walk::select<F>(far, s.origin[a] + ray[a] * scale, pt[a]);
+    last = cells_of(g, end);
+  }
   M fast = (s.origin_inside ? finite : M{}) & (hit | last.inside);
   M dist{};
   F t_hit{};
@@ -99,30 +111,37 @@ template <bool kDistance>
     // before the border (t rescaled to the cut segment), unless that cut
     // point is not past the hit or not inside: then it is clipped.
     dist = hit & walk::lt(F{}, r);
-    const F extend = walk::splat<F>(s.distance_max) / r;
-    F e[3], d[3], stop[3];
-    for (int a = 0; a < 3; ++a) {
-      e[a] = pt[a] + ray[a] * extend;
-      d[a] = e[a] - s.origin[a];
+    if (any_lane(dist)) {
+      const F extend = walk::splat<F>(s.distance_max) / r;
+      t_hit = walk::splat<F>(1.0) / (walk::splat<F>(1.0) + extend);
+      F e[3], d[3];
+      for (int a = 0; a < 3; ++a) {
+        e[a] = pt[a] + ray[a] * extend;
+        d[a] = e[a] - s.origin[a];
+      }
+      const Cells e_cell = cells_of(g, e);
+      M cuts{};
+      Cells stop_cell{};
+      F stop[3] = {};
+      if (s.origin_inside && any_lane(dist & ~e_cell.inside)) {
+        F exit = walk::splat<F>(1.0);  // the fraction of origin -> e at which it leaves the grid
+        for (int a = 0; a < 3; ++a) {
+          const M up = walk::lt(F{}, d[a]), down = walk::lt(d[a], F{});
+          const F bound = walk::select<F>(up, walk::splat<F>(g.max()[a]), walk::splat<F>(g.min()[a]));
+          exit = walk::select<F>(up | down, walk::min_lanes((bound - s.origin[a]) / d[a], exit), exit);
+        }
+        const F cut = exit * (1.0 - 1e-9);
+        for (int a = 0; a < 3; ++a) stop[a] = s.origin[a] + d[a] * cut;
+        stop_cell = cells_of(g, stop);
+        cuts = ~e_cell.inside & walk::lt(t_hit, cut) & stop_cell.inside;
+        t_hit = walk::select<F>(cuts, t_hit / cut, t_hit);
+      }
+      for (int a = 0; a < 3; ++a) {
+        end[a] = walk::select<F>(dist, walk::select<F>(cuts, stop[a], e[a]), end[a]);
+        last.c[a] = pick(dist, pick(cuts, stop_cell.c[a], e_cell.c[a]), last.c[a]);
+      }
+      fast = pick(dist, (s.origin_inside ? ~M{} : M{}) & (e_cell.inside | cuts), fast);
     }
-    const Cells e_cell = cells_of(g, e);
-    F exit = walk::splat<F>(1.0);  // the fraction of origin -> e at which it leaves the grid
-    for (int a = 0; a < 3; ++a) {
-      const double hi = g.max()[a], lo = g.min()[a];
-      exit = walk::select<F>(walk::lt(F{}, d[a]), walk::min_lanes((hi - s.origin[a]) / d[a], exit), exit);
-      exit = walk::select<F>(walk::lt(d[a], F{}), walk::min_lanes((lo - s.origin[a]) / d[a], exit), exit);
-    }
-    const F cut = exit * (1.0 - 1e-9);
-    for (int a = 0; a < 3; ++a) stop[a] = s.origin[a] + d[a] * cut;
-    const Cells stop_cell = cells_of(g, stop);
-    t_hit = walk::splat<F>(1.0) / (walk::splat<F>(1.0) + extend);
-    const M cuts = (s.origin_inside ? ~M{} : M{}) & ~e_cell.inside & walk::lt(t_hit, cut) & stop_cell.inside;
-    t_hit = walk::select<F>(cuts, t_hit / cut, t_hit);
-    for (int a = 0; a < 3; ++a) {
-      end[a] = walk::select<F>(dist, walk::select<F>(cuts, stop[a], e[a]), end[a]);
-      last.c[a] = pick(dist, pick(cuts, stop_cell.c[a], e_cell.c[a]), last.c[a]);
-    }
-    fast = pick(dist, (s.origin_inside ? ~M{} : M{}) & (e_cell.inside | cuts), fast);
   }
   // A hit (without eq. 1) walks to the point, in its cell.
   for (int a = 0; a < 3; ++a) {
