@@ -1,7 +1,7 @@
 #pragma once
-// Two- and four-lane vectors of doubles and 64-bit integers (GCC vector
-// extensions) for the inner loops of voxel walks and objectives, and the
-// run-time choice of their AVX2 builds.
+// Two-, four- and eight-lane vectors of doubles and 64-bit integers (GCC
+// vector extensions) for the inner loops of voxel walks and objectives, and
+// the run-time choice of their AVX2 and AVX-512 builds.
 //
 // GCC lowers each vector operation lane by lane to what the target has: one
 // AVX2 instruction in a function marked [[gnu::target("avx2")]], scalar or
@@ -23,6 +23,8 @@ using f64x2 = double __attribute__((vector_size(16)));
 using i64x2 = int64_t __attribute__((vector_size(16)));
 using f64x4 = double __attribute__((vector_size(32)));
 using i64x4 = int64_t __attribute__((vector_size(32)));
+using f64x8 = double __attribute__((vector_size(64)));
+using i64x8 = int64_t __attribute__((vector_size(64)));
 
 /// Four doubles from p (no alignment needed).
 [[gnu::always_inline]] inline f64x4 load4(const double* p) {
@@ -68,5 +70,13 @@ bool use_avx2();
 /// returns the previous setting. Every caller gives the same bits either way,
 /// which the tests check. Not thread-safe.
 bool set_avx2(bool on);
+
+/// Whether the AVX-512 builds (F, DQ, BW and VL; on a dispatching build) run:
+/// true on a CPU with them unless set_avx512(false), and only where
+/// use_avx2() is true too.
+bool use_avx512();
+
+/// Test hook as set_avx2, for the AVX-512 builds. Not thread-safe.
+bool set_avx512(bool on);
 
 }  // namespace coexplore::simd

@@ -88,6 +88,60 @@ int64_t find(const GridGeometry& g, const RaySetup& s, const Eigen::Vector3f* p,
 
 }  // namespace avx2_lanes
 #pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx512dq,avx512bw,avx512vl")
+// AVX-512's eight lanes, the walk's lane code built here too (see
+// voxel_walk_lanes.inc), with the masks of its gathers and comparisons.
+namespace avx512_lanes {
+
+namespace walk {
+using coexplore::walk::kWidth;
+using coexplore::walk::LaneTraits;
+using coexplore::walk::Mask;
+#include "coexplore/map/voxel_walk_lanes.inc"
+}  // namespace walk
+
+using F = simd::f64x8;
+
+// (The maskz forms: the plain ones start from an undefined vector, which
+// -Wuninitialized flags in GCC's own header.)
+[[gnu::always_inline]] inline F sqrt_lanes(F x) { return (F)_mm512_maskz_sqrt_pd(0xFF, (__m512d)x); }
+
+[[gnu::always_inline]] inline unsigned fresh_bits(const uint8_t* mark, simd::i64x8 idx, simd::i64x8 miss,
+                                                  uint8_t touched) {
+  const __mmask8 m = _mm512_movepi64_mask((__m512i)miss);
+  // Four bytes at each miss lane's cell (the marks are padded for it): the low one is its mark.
+  const __m256i got = _mm512_mask_i64gather_epi32(_mm256_setzero_si256(), m, (__m512i)idx, mark, 1);
+  return _mm256_mask_cmplt_epi32_mask(m, _mm256_and_si256(got, _mm256_set1_epi32(0xFF)), _mm256_set1_epi32(touched));
+}
+
+[[gnu::always_inline]] inline unsigned lower_bits(const WalkTargets& out, simd::i64x8 idx, simd::f64x8 d2,
+                                                  simd::i64x8 lower) {
+  const __mmask8 m = _mm512_movepi64_mask((__m512i)lower);
+  const __m256 d = _mm512_mask_i64gather_ps(_mm256_setzero_ps(), m, (__m512i)idx, out.distance, 4);
+  const __m256i k = _mm512_maskz_cvttpd_epi32(0xFF, (__m512d)d2);
+  const __m256 v = _mm256_mmask_i32gather_ps(_mm256_setzero_ps(), m, k, out.table, 4);
+  return _mm256_mask_cmp_ps_mask(m, v, d, _CMP_LT_OQ);
+}
+
+#include "coexplore/map/scan_lanes.inc"
+
+template <bool kDistance>
+unsigned run(const WalkStart& s, const ScanRays& rays, size_t first, const WalkTargets& out, int64_t* const* fresh,
+             size_t* count) {
+  return run_lanes<kDistance, kDistance>(s, rays, first, out, fresh, count);
+}
+
+template <bool kDistance>
+int64_t find(const GridGeometry& g, const RaySetup& s, const Eigen::Vector3f* p, size_t n, const ScanRays& out) {
+  int64_t no_return = 0;
+  for (size_t k = 0; k < n; k += kLanes) no_return += find_lanes<kDistance>(g, s, p, out, k);
+  return no_return;
+}
+
+}  // namespace avx512_lanes
+#pragma GCC pop_options
 #endif
 
 // Walk k of a run of walks in its lane: unsteered unless eq. 1, and steered
@@ -98,6 +152,19 @@ void run_one(const WalkStart& start, const ScanRays& rays, size_t k, const WalkT
     one_lane::run_lanes<true, true>(start, rays, k, out, fresh, count);
   } else if (one_lane::run_lanes<false, false>(start, rays, k, out, fresh, count) != 0) {
     one_lane::run_lanes<false, true>(start, rays, k, out, fresh, count);
+  }
+}
+
+// Runs walks k .. k + width - 1 with run(distance), one lane build's run<>,
+// then again steered, one at a time, those that went astray.
+template <int kWidth, class Run>
+void run_group(const WalkStart& start, const ScanRays& rays, size_t first, int k, const WalkTargets& out,
+               size_t* fresh_count, Run run) {
+  bool distance = false;
+  for (int j = k; j < k + kWidth; ++j) distance |= rays.kind[first + j] == RayKind::kHitAndDistance;
+  for (unsigned a = run(distance); a != 0; a &= a - 1) {
+    const int j = k + __builtin_ctz(a);
+    one_lane::run_lanes<false, true>(start, rays, first + j, out, &out.fresh[j], &fresh_count[j]);
   }
 }
 
@@ -118,7 +185,11 @@ int64_t find_rays(const GridGeometry& g, const RaySetup& setup, std::span<const 
   size_t k = 0;
   int64_t no_return = 0;
 #if COEXPLORE_DISPATCH_AVX2
-  if (simd::use_avx2()) {
+  if (simd::use_avx512()) {
+    k = points.size() / avx512_lanes::kLanes * avx512_lanes::kLanes;
+    no_return = setup.distance ? avx512_lanes::find<true>(g, setup, points.data(), k, out)
+                               : avx512_lanes::find<false>(g, setup, points.data(), k, out);
+  } else if (simd::use_avx2()) {
     k = points.size() / avx2_lanes::kLanes * avx2_lanes::kLanes;
     no_return = setup.distance ? avx2_lanes::find<true>(g, setup, points.data(), k, out)
                                : avx2_lanes::find<false>(g, setup, points.data(), k, out);
@@ -135,16 +206,20 @@ void run_scan_walks(const WalkStart& start, const ScanRays& rays, size_t first, 
                     size_t* fresh_count) {
   int k = 0;
 #if COEXPLORE_DISPATCH_AVX2
+  if (simd::use_avx512()) {
+    for (; k + avx512_lanes::kLanes <= n; k += avx512_lanes::kLanes) {
+      run_group<avx512_lanes::kLanes>(start, rays, first, k, out, fresh_count, [&](bool distance) {
+        return distance ? avx512_lanes::run<true>(start, rays, first + k, out, &out.fresh[k], &fresh_count[k])
+                        : avx512_lanes::run<false>(start, rays, first + k, out, &out.fresh[k], &fresh_count[k]);
+      });
+    }
+  }
   if (simd::use_avx2()) {
     for (; k + avx2_lanes::kLanes <= n; k += avx2_lanes::kLanes) {
-      bool distance = false;
-      for (int j = k; j < k + avx2_lanes::kLanes; ++j) distance |= rays.kind[first + j] == RayKind::kHitAndDistance;
-      const unsigned again = distance ? avx2_lanes::run<true>(start, rays, first + k, out, &out.fresh[k], &fresh_count[k])
-                                      : avx2_lanes::run<false>(start, rays, first + k, out, &out.fresh[k], &fresh_count[k]);
-      for (unsigned f = again; f != 0; f &= f - 1) {
-        const int j = k + __builtin_ctz(f);
-        one_lane::run_lanes<false, true>(start, rays, first + j, out, &out.fresh[j], &fresh_count[j]);
-      }
+      run_group<avx2_lanes::kLanes>(start, rays, first, k, out, fresh_count, [&](bool distance) {
+        return distance ? avx2_lanes::run<true>(start, rays, first + k, out, &out.fresh[k], &fresh_count[k])
+                        : avx2_lanes::run<false>(start, rays, first + k, out, &out.fresh[k], &fresh_count[k]);
+      });
     }
   }
 #endif
