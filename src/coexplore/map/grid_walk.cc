@@ -51,6 +51,15 @@ using F = simd::f64x4;
   return _mm256_castsi256_si128(_mm256_permutevar8x32_epi32((__m256i)m, _mm256_setr_epi32(0, 2, 4, 6, 0, 0, 0, 0)));
 }
 
+// The lanes that do not repeat the miss cell of the lane before them (whose
+// walk's record, applied first, makes theirs redundant): bit k for lane k.
+[[gnu::always_inline]] inline unsigned not_repeats(simd::i64x4 idx, simd::i64x4 miss) {
+  const __m256i prev = _mm256_permute4x64_epi64((__m256i)idx, 0x90);
+  const __m256i prev_miss = _mm256_permute4x64_epi64((__m256i)miss, 0x90);
+  const __m256i same = _mm256_and_si256(_mm256_cmpeq_epi64((__m256i)idx, prev), prev_miss);
+  return ~static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(same))) | 1u;
+}
+
 [[gnu::always_inline]] inline unsigned fresh_bits(const uint8_t* mark, simd::i64x4 idx, simd::i64x4 miss,
                                                   uint8_t touched) {
   const __m128i m = narrow(miss);
@@ -58,7 +67,7 @@ using F = simd::f64x4;
   const __m128i got =
       _mm256_mask_i64gather_epi32(_mm_setzero_si128(), reinterpret_cast<const int*>(mark), (__m256i)idx, m, 1);
   const __m128i below = _mm_cmplt_epi32(_mm_and_si128(got, _mm_set1_epi32(0xFF)), _mm_set1_epi32(touched));
-  return static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(below, m))));
+  return not_repeats(idx, miss) & static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(below, m))));
 }
 
 [[gnu::always_inline]] inline unsigned lower_bits(const WalkTargets& out, simd::i64x4 idx, simd::f64x4 d2,
@@ -113,7 +122,14 @@ using F = simd::f64x8;
   const __mmask8 m = _mm512_movepi64_mask((__m512i)miss);
   // Four bytes at each miss lane's cell (the marks are padded for it): the low one is its mark.
   const __m256i got = _mm512_mask_i64gather_epi32(_mm256_setzero_si256(), m, (__m512i)idx, mark, 1);
-  return _mm256_mask_cmplt_epi32_mask(m, _mm256_and_si256(got, _mm256_set1_epi32(0xFF)), _mm256_set1_epi32(touched));
+  // Not a lane that repeats the miss cell of the lane before it (whose walk's
+  // record, applied first, makes its own redundant).
+  const __m512i shift = _mm512_setr_epi64(0, 0, 1, 2, 3, 4, 5, 6);
+  const __mmask8 repeat = _mm512_mask_cmpeq_epi64_mask(
+      static_cast<__mmask8>(_mm512_movepi64_mask(_mm512_maskz_permutexvar_epi64(0xFF, shift, (__m512i)miss)) & 0xFE), (__m512i)idx,
+      _mm512_maskz_permutexvar_epi64(0xFF, shift, (__m512i)idx));
+  return _mm256_mask_cmplt_epi32_mask(m & ~repeat, _mm256_and_si256(got, _mm256_set1_epi32(0xFF)),
+                                      _mm256_set1_epi32(touched));
 }
 
 [[gnu::always_inline]] inline unsigned lower_bits(const WalkTargets& out, simd::i64x8 idx, simd::f64x8 d2,
