@@ -2,7 +2,8 @@
 // bit for bit, on random scans built to hit the walk's corner cases: rays along
 // axes and cell faces, rays through grid vertices, origins on cell corners and
 // outside the grid, ends exactly on faces, no-return and zero-length rays,
-// returns outside the map and eq. 1 extensions leaving it.
+// returns outside the map and eq. 1 extensions leaving it; on every lane
+// build (AVX-512, AVX2, one lane) this CPU has.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -128,11 +129,14 @@ void expect_same_maps(const OccupancyGrid& a, const OccupancyGrid& b, const std:
 
 // Many scans from many poses into one pair of maps (so cells reach the clamps
 // and the distances their minima), on grids whose box is and is not aligned
-// with the resolution, in 3D and 2D, with and without eq. 1, on both builds.
+// with the resolution, in 3D and 2D, with and without eq. 1, on every build.
 void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_per_scan) {
-  const bool default_avx2 = simd::use_avx2();
-  for (const bool avx2 : {true, false}) {
-    simd::set_avx2(avx2);
+  const bool default_avx2 = simd::set_avx2(true), default_avx512 = simd::set_avx512(true);
+  // Every lane build this CPU has: AVX-512, AVX2, one lane.
+  for (int build = 0; build < 3; ++build) {
+    simd::set_avx512(build == 0);
+    simd::set_avx2(build < 2);
+    if ((build == 0 && !simd::use_avx512()) || (build == 1 && !simd::use_avx2())) continue;
     OccupancyGrid fast(g), ref(g);
     for (int64_t i = 0; i < g.num_cells(); i += 3) {  // ROI cells, so the ROI sum is exercised
       fast.set_roi(i, true);
@@ -155,7 +159,7 @@ void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_pe
         for (auto& p : pts) p.z() = static_cast<float>(o.z());
       const ScanReport a = integ.integrate(fast, o, pts, opt);
       const ScanReport b = legacy.integrate(ref, o, pts, opt);
-      const std::string where = "avx2 " + std::to_string(avx2) + " scan " + std::to_string(s);
+      const std::string where = "build " + std::to_string(build) + " scan " + std::to_string(s);
       ASSERT_EQ(a.rays, b.rays) << where;
       ASSERT_EQ(a.hits, b.hits) << where;
       ASSERT_EQ(a.no_return, b.no_return) << where;
@@ -177,6 +181,7 @@ void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_pe
     EXPECT_GT(at_free_clamp, 5);
   }
   simd::set_avx2(default_avx2);
+  simd::set_avx512(default_avx512);
 }
 
 TEST(ScanIntegratorEquality, AlignedGrid3D) { run_equality(GridGeometry({-3, -2, -1}, {3, 2.5, 2}, 0.25), 1, 400, 600); }

@@ -274,10 +274,10 @@ TEST(ScanIntegrator, ExtensionsLeavingTheGridMatchTheReference) {
   }
 }
 
-// Walks run four at a time on AVX2 lanes where the CPU has them; the map must
+// Walks run eight or four at a time on AVX-512 or AVX2 lanes where the CPU has them; the map must
 // not depend on it. With and without the lanes every array is the same, and so
 // are the entropy sums, whose value depends on the order of the updates.
-TEST(ScanIntegrator, FourLaneWalksGiveTheSameMapAsOneRayAtATime) {
+TEST(ScanIntegrator, LaneWalksGiveTheSameMapAsOneRayAtATime) {
   const GridGeometry g({-6, -6, -2}, {6, 6, 3}, 0.3);
   const DepthCamera cam = DepthCamera::D455(4.0, 8);
   const bool default_avx2 = simd::set_avx2(true);
