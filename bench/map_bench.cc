@@ -1,9 +1,11 @@
-// One robot frame into our grid vs into an OctoMap (issue 2's target: ours at
-// least 5x faster). D455 downsampled 2x (424 x 240 rays), a room scene at 1 to
-// 5 m, 5 m range, 0.3 m cells, a 30 x 30 x 10 m grid.
+// One robot frame into our grid vs into an OctoMap, both exact (issue 15's
+// targets: ours at least 12x faster without eq. 1 and 6x with it). D455
+// downsampled 2x (424 x 240 rays), a room scene at 1 to 5 m, 5 m range, 0.3 m
+// cells, a 30 x 30 x 10 m grid.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <memory>
 
 #include <octomap/octomap.h>
 
@@ -124,11 +126,91 @@ void BM_IntegrateSnappedScan(benchmark::State& state) {
   state.counters["differ_pct"] = 100.0 * double(differ) / double(touched);
 }
 
+// A revisit: the 10th of 10 frames from nearby poses (8 cm and 3 degrees
+// apart) in the room the first 9 have mapped, into our grid and into an
+// OctoMap (exact insert) holding the same 9 frames. Each iteration starts
+// from a copy of the mapped state (not timed).
+struct Revisit {
+  static constexpr int kFrames = 10;
+  GridGeometry geometry{{-15.0, -15.0, -5.0}, {15.0, 15.0, 5.0}, 0.3};
+  std::vector<Eigen::Vector3d> origins;
+  std::vector<std::vector<Eigen::Vector3f>> points;
+  std::vector<octomap::Pointcloud> clouds;
+  Revisit() {
+    const DepthCamera cam = DepthCamera::D455(5.0, 2);
+    const testing::Scene scene = testing::random_scene(42, {0, 0, 0}, 15);
+    for (int k = 0; k < kFrames; ++k) {
+      const Eigen::Vector3d o(0.15 + 0.08 * k, -0.05 + 0.03 * k, 0.2);
+      origins.push_back(o);
+      points.push_back(testing::render_points(cam, camera_pose_from_yaw(o, 0.4 + 0.05 * k), scene, 43 + k, 0.02));
+      octomap::Pointcloud c;
+      for (const auto& p : points.back()) c.push_back(p.x(), p.y(), p.z());
+      clouds.push_back(std::move(c));
+    }
+  }
+  octomap::point3d octomap_origin(int k) const {
+    return octomap::point3d(float(origins[k].x()), float(origins[k].y()), float(origins[k].z()));
+  }
+};
+
+const Revisit& revisit() {
+  static const Revisit r;
+  return r;
+}
+
+void integrate_revisit(benchmark::State& state, bool distance) {
+  const Revisit& r = revisit();
+  ScanOptions opt;
+  opt.max_range = 5.0;
+  opt.distance_max = 5.0;
+  opt.update_distance = distance;
+  OccupancyGrid mapped(r.geometry);
+  ScanIntegrator integ(r.geometry);
+  for (int k = 0; k + 1 < Revisit::kFrames; ++k) integ.integrate(mapped, r.origins[k], r.points[k], opt);
+  OccupancyGrid grid(mapped);
+  ScanReport rep;
+  for (auto _ : state) {
+    state.PauseTiming();
+    grid = mapped;
+    state.ResumeTiming();
+    rep = integ.integrate(grid, r.origins.back(), r.points.back(), opt);
+    benchmark::DoNotOptimize(grid.log_odds_data());
+  }
+  state.counters["rays"] = double(r.points.back().size());
+  state.counters["cells_missed"] = double(rep.cells_missed);
+  state.counters["cells_hit"] = double(rep.cells_hit);
+}
+
+void BM_IntegrateRevisit(benchmark::State& state) { integrate_revisit(state, true); }
+void BM_IntegrateRevisitNoDistance(benchmark::State& state) { integrate_revisit(state, false); }
+
+void BM_OctomapInsertRevisitExact(benchmark::State& state) {
+  const Revisit& r = revisit();
+  octomap::OcTree mapped(r.geometry.resolution());
+  for (int k = 0; k + 1 < Revisit::kFrames; ++k) {
+    mapped.insertPointCloud(r.clouds[k], r.octomap_origin(k), 5.0, /*lazy_eval=*/false, /*discretize=*/false);
+  }
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto tree = std::make_unique<octomap::OcTree>(mapped);
+    state.ResumeTiming();
+    tree->insertPointCloud(r.clouds.back(), r.octomap_origin(Revisit::kFrames - 1), 5.0, false, false);
+    benchmark::DoNotOptimize(tree->size());
+    state.PauseTiming();  // the copy's destruction is not timed either
+    tree.reset();
+    state.ResumeTiming();
+  }
+  state.counters["rays"] = double(r.points.back().size());
+}
+
 BENCHMARK(BM_IntegrateScan)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_IntegrateScanNoDistance)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OctomapInsertScan)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OctomapInsertScanExact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_IntegrateSnappedScan)->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IntegrateRevisit)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IntegrateRevisitNoDistance)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OctomapInsertRevisitExact)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace coexplore
