@@ -62,6 +62,7 @@ using F = simd::f64x4;
 
 [[gnu::always_inline]] inline unsigned fresh_bits(const uint8_t* mark, simd::i64x4 idx, simd::i64x4 miss,
                                                   uint8_t touched) {
+  if (_mm256_movemask_pd((__m256d)miss) == 0) return 0;  // behind every hit (eq. 1), say
   const __m128i m = narrow(miss);
   // Four bytes at each miss lane's cell (the marks are padded for it): the low one is its mark.
   const __m128i got =
@@ -74,7 +75,8 @@ using F = simd::f64x4;
                                                   simd::i64x4 lower) {
   const __m128 m = _mm_castsi128_ps(narrow(lower));
   const __m128 d = _mm256_mask_i64gather_ps(_mm_setzero_ps(), out.distance, (__m256i)idx, m, 4);
-  const __m128 v = _mm_mask_i32gather_ps(_mm_setzero_ps(), out.table, _mm256_cvttpd_epi32((__m256d)d2), m, 4);
+  // res * sqrt(d2) as a float: the table's entry, computed as the table does.
+  const __m128 v = _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_set1_pd(out.resolution), _mm256_sqrt_pd((__m256d)d2)));
   return static_cast<unsigned>(_mm_movemask_ps(_mm_and_ps(_mm_cmplt_ps(v, d), m)));
 }
 
@@ -120,6 +122,7 @@ using F = simd::f64x8;
 [[gnu::always_inline]] inline unsigned fresh_bits(const uint8_t* mark, simd::i64x8 idx, simd::i64x8 miss,
                                                   uint8_t touched) {
   const __mmask8 m = _mm512_movepi64_mask((__m512i)miss);
+  if (m == 0) return 0;  // behind every hit (eq. 1), say
   // Four bytes at each miss lane's cell (the marks are padded for it): the low one is its mark.
   const __m256i got = _mm512_mask_i64gather_epi32(_mm256_setzero_si256(), m, (__m512i)idx, mark, 1);
   // Not a lane that repeats the miss cell of the lane before it (whose walk's
@@ -136,8 +139,9 @@ using F = simd::f64x8;
                                                   simd::i64x8 lower) {
   const __mmask8 m = _mm512_movepi64_mask((__m512i)lower);
   const __m256 d = _mm512_mask_i64gather_ps(_mm256_setzero_ps(), m, (__m512i)idx, out.distance, 4);
-  const __m256i k = _mm512_maskz_cvttpd_epi32(0xFF, (__m512d)d2);
-  const __m256 v = _mm256_mmask_i32gather_ps(_mm256_setzero_ps(), m, k, out.table, 4);
+  // res * sqrt(d2) as a float: the table's entry, computed as the table does.
+  const __m256 v = _mm512_maskz_cvtpd_ps(
+      0xFF, _mm512_mul_pd(_mm512_set1_pd(out.resolution), _mm512_maskz_sqrt_pd(0xFF, (__m512d)d2)));
   return _mm256_mask_cmp_ps_mask(m, v, d, _CMP_LT_OQ);
 }
 

@@ -79,9 +79,11 @@ struct WalkTargets {
   /// Per cell (padded by 3 bytes): values >= `touched` were set by this scan.
   const uint8_t* mark = nullptr;
   uint8_t touched = 0;
-  /// Eq. 1: the distance per cell, and res * sqrt(k) by squared offset k.
+  /// Eq. 1: the distance per cell, and res * sqrt(k) as a float by squared
+  /// offset k (the lanes compute it: the same double operations).
   float* distance = nullptr;
   const float* table = nullptr;
+  double resolution = 0.0;
   /// Walk k's miss cells whose mark is below `touched`, in walk order; each
   /// holds max_grid_walk_cells entries.
   int64_t* fresh[kMaxWalks] = {};

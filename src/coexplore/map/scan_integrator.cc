@@ -79,6 +79,7 @@ class ScanIntegrator::Pass {
     targets_.touched = touched_;
     targets_.distance = cell_distance_;
     targets_.table = table_;
+    targets_.resolution = g_.resolution();
     const size_t cap = in.fresh_.size() / kMaxWalks;
     for (int k = 0; k < kMaxWalks; ++k) targets_.fresh[k] = in.fresh_.data() + k * cap;
   }

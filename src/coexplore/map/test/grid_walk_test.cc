@@ -242,6 +242,7 @@ TEST(GridWalk, WalksRecordTheirMissCellsAndLowerDistances) {
       out.touched = 2;
       out.distance = dist.data();
       out.table = table.data();
+      out.resolution = g.resolution();
       for (int k = 0; k < kMaxWalks; ++k) out.fresh[k] = fresh.data() + k * cap;
       const WalkStart start(g, s.origin);
       // Runs of consecutive fast rays, of every length up to kMaxWalks.
