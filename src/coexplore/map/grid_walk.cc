@@ -82,20 +82,6 @@ using F = simd::f64x4;
 
 #include "coexplore/map/scan_lanes.inc"
 
-// One build per distance setting: without eq. 1 the loop keeps more of its
-// state in registers.
-template <bool kDistance>
-unsigned run(const WalkStart& s, const ScanRays& rays, size_t first, const WalkTargets& out, int64_t* const* fresh,
-             size_t* count) {
-  return run_lanes<kDistance, kDistance>(s, rays, first, out, fresh, count);
-}
-
-template <bool kDistance>
-int64_t find(const GridGeometry& g, const RaySetup& s, const Eigen::Vector3f* p, size_t n, const ScanRays& out) {
-  int64_t no_return = 0;
-  for (size_t k = 0; k < n; k += kLanes) no_return += find_lanes<kDistance>(g, s, p, out, k);
-  return no_return;
-}
 
 }  // namespace avx2_lanes
 #pragma GCC pop_options
@@ -147,18 +133,6 @@ using F = simd::f64x8;
 
 #include "coexplore/map/scan_lanes.inc"
 
-template <bool kDistance>
-unsigned run(const WalkStart& s, const ScanRays& rays, size_t first, const WalkTargets& out, int64_t* const* fresh,
-             size_t* count) {
-  return run_lanes<kDistance, kDistance>(s, rays, first, out, fresh, count);
-}
-
-template <bool kDistance>
-int64_t find(const GridGeometry& g, const RaySetup& s, const Eigen::Vector3f* p, size_t n, const ScanRays& out) {
-  int64_t no_return = 0;
-  for (size_t k = 0; k < n; k += kLanes) no_return += find_lanes<kDistance>(g, s, p, out, k);
-  return no_return;
-}
 
 }  // namespace avx512_lanes
 #pragma GCC pop_options
