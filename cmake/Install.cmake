@@ -13,8 +13,9 @@ install(TARGETS coexplore_all coexplore_octomap EXPORT coexploreTargets)
 
 # Headers keep their include paths: <prefix>/include/coexplore/<layer>/x.h.
 # Not the tests' helpers, nor the command's own headers (cli is no library).
+# voxel_walk.h includes the walk's lane code from voxel_walk_lanes.inc.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/coexplore DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        FILES_MATCHING PATTERN "*.h"
+        FILES_MATCHING PATTERN "*.h" PATTERN "voxel_walk_lanes.inc"
         PATTERN test EXCLUDE PATTERN tools EXCLUDE PATTERN cli EXCLUDE)
 
 # The command, and the figure scripts it runs: it looks for them in
