@@ -1,6 +1,6 @@
 #pragma once
-// The scan integrator's per-ray work in lanes (AVX2's four where the CPU has
-// them, base/simd.h; bit for bit as one at a time). Pass 1 sorts the points
+// The scan integrator's per-ray work in lanes (AVX-512's eight or AVX2's four
+// where the CPU has them, base/simd.h; bit for bit as one at a time). Pass 1 sorts the points
 // into hits and clearing rays and finds each ray's walk; pass 2 runs the
 // walks. A walk is a segment whose two ends lie inside the grid, steered to
 // the end cell (voxel_walk.h), so that the last cell is floor(end) and every

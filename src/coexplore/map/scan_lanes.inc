@@ -1,9 +1,9 @@
 // The scan integrator's lane code (grid_walk.h), written once and built once
 // per lane width by grid_walk.cc: one lane (F = double) and, under #pragma GCC
-// target, AVX2's four (F = simd::f64x4). The includer defines F and the parts
-// that need instructions of their own to stay out of memory: sqrt_lanes(x),
-// fresh_bits (bit k: lane k is a miss whose cell's mark is below `touched`)
-// and lower_bits (bit k: eq. 1 lowers lane k's cell), both with gathers.
+// target, AVX2's four (F = simd::f64x4) and AVX-512's eight (simd::f64x8).
+// The includer defines F and the parts that need instructions of their own:
+// sqrt_lanes(x), fresh_bits (bit k: lane k is a miss whose cell's mark is
+// below `touched`, gathered) and lower_bits (bit k: eq. 1 lowers lane k's cell).
 
 using M = walk::Mask<F>;
 inline constexpr int kLanes = walk::kWidth<F>;

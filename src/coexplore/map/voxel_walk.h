@@ -8,7 +8,8 @@
 // of a crossing and the number of crossings left. A step takes the axis whose
 // crossing is nearest, ties going to the later axis, and moves into that
 // neighbour. The code is a template over the lane type F: double runs one
-// walk; simd::f64x2 and simd::f64x4 run two or four side by side, one vector
+// walk; simd::f64x2, f64x4 and f64x8 (grid_walk.cc's AVX-512 build, see
+// voxel_walk_lanes.inc) run two, four or eight side by side, one vector
 // instruction per operation and lane masks (all bits set where true) in place
 // of branches, so that the walks' dependency chains overlap. Every lane does
 // the one-walk IEEE operations in the same order, so any lane count gives the
