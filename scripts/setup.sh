@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 PACKAGES=(build-essential cmake pkg-config
   libeigen3-dev libembree-dev libtbb-dev libyaml-cpp-dev libcli11-dev
   libspdlog-dev libfmt-dev nlohmann-json3-dev liboctomap-dev libassimp-dev
-  libstb-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib)
+  libstb-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib
+  clang-16 libclang-rt-16-dev)  # the fuzz targets (scripts/fuzz.sh): libFuzzer, ASan, UBSan
 
 missing=()
 for p in "${PACKAGES[@]}"; do

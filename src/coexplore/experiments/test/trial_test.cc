@@ -48,7 +48,7 @@ TEST(TrialTest, ShortTrialIsSafeAndReducesEntropy) {
 // here from the trajectory; with unknown space blocked the same robot is safe.
 TEST(TrialTest, UnknownFlownAsFreeBehindAShortSensorCollidesAndIsCounted) {
   const World world = load_world("single_wall");
-  TrialConfig c = short_config(20);
+  TrialConfig c = short_config(40);  // the first contact comes at 30.5 s
   c.robot.camera = DepthCamera::D455(0.3, 2, 0.05);
   c.objective.max_range = 0.3;
   c.planner.collision.unknown = UnknownPolicy::kFree;

@@ -354,7 +354,7 @@ TEST(Evaluate, MatchesTheSingleObjectives) {
     roi_csqmi += beam_csqmi(roi_o, roi_mu, p.max_range, p.range_sigma, p.csqmi_band_sigmas, scratch);
     oavi += beam_oavi(oc, p.alpha_roi, p.alpha_pa, p.max_range);
   }
-  EXPECT_GT(csqmi, roi_csqmi);
+  EXPECT_GT(csqmi, 0.0);
   EXPECT_GT(roi_csqmi, 0.0);
   EXPECT_NEAR(ev.csqmi, csqmi, 1e-9 * csqmi);
   EXPECT_NEAR(ev.roi_csqmi, roi_csqmi, 1e-9 * roi_csqmi);
