@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <iosfwd>
 #include <span>
 #include <string>
@@ -23,6 +24,18 @@ static_assert(std::endian::native == std::endian::little,
 /// The whole file; throws std::runtime_error "PATH: problem", the problem being
 /// the system's (no such file, too many levels of symbolic links, ...).
 std::string read_whole_file(const std::filesystem::path& path);
+
+/// Reads `path` whole and returns parse(bytes); a std::invalid_argument from
+/// the parser becomes std::runtime_error "PATH: problem".
+template <class Parse>
+auto parse_whole_file(const std::filesystem::path& path, Parse&& parse) {
+  const std::string bytes = read_whole_file(path);
+  try {
+    return parse(std::string_view(bytes));
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  }
+}
 
 /// Throws std::invalid_argument "<what>: N items of S <unit> need more than the
 /// A <unit> left" unless count * item_size <= available (no overflow): the bound

@@ -83,13 +83,7 @@ DepthImage read_depth_png(const std::filesystem::path& path, double scale) {
   if (!(scale > 0.0 && std::isfinite(scale))) {
     throw std::invalid_argument(fmt::format("depth scale must be positive, got {}", scale));
   }
-  // Read the bytes ourselves so that a missing file gets a clear message.
-  const std::string bytes = io_detail::read_whole_file(path);
-  try {
-    return decode_depth_png(bytes, scale);
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(fmt::format("{}: {}", path.string(), e.what()));
-  }
+  return io_detail::parse_whole_file(path, [scale](std::string_view bytes) { return decode_depth_png(bytes, scale); });
 }
 
 namespace {

@@ -211,14 +211,7 @@ PointCloud parse_pcd(std::string_view text) {
   return cloud;
 }
 
-PointCloud read_pcd(const std::filesystem::path& path) {
-  const std::string text = read_whole_file(path);
-  try {
-    return parse_pcd(text);
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(fmt::format("{}: {}", path.string(), e.what()));
-  }
-}
+PointCloud read_pcd(const std::filesystem::path& path) { return parse_whole_file(path, parse_pcd); }
 
 PointCloud read_point_cloud(const std::filesystem::path& path) {
   const std::string ext = lower(path.extension().string());

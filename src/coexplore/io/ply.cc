@@ -235,14 +235,7 @@ PointCloud parse_ply(std::string_view text) {
   return cloud;
 }
 
-PointCloud read_ply(const std::filesystem::path& path) {
-  const std::string text = read_whole_file(path);
-  try {
-    return parse_ply(text);
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(fmt::format("{}: {}", path.string(), e.what()));
-  }
-}
+PointCloud read_ply(const std::filesystem::path& path) { return parse_whole_file(path, parse_ply); }
 
 void write_ply(std::ostream& out, std::span<const Eigen::Vector3f> points, PlyFormat format) {
   out << "ply\nformat " << (format == PlyFormat::kAscii ? "ascii" : "binary_little_endian")

@@ -97,13 +97,16 @@ TEST(Config, TableIDefaults) {
   EXPECT_EQ(c.human.camera.intrinsics().height, 480);
 }
 
+// Writes `text` as the map config `c` and expects loading it to fail with `needle`.
+void expect_config_error(const std::string& c, const std::string& text, const std::string& needle) {
+  write_text(c, text);
+  expect_error<std::invalid_argument>([&] { load_map_config(c); }, needle);
+}
+
 TEST(Config, StrictKeysAndBadValues) {
   TempDir dir;
   const std::string c = (dir / "c.yaml").string();
-  auto fails = [&](const std::string& text, const std::string& needle) {
-    write_text(c, text);
-    expect_error<std::invalid_argument>([&] { load_map_config(c); }, needle);
-  };
+  auto fails = [&](const std::string& text, const std::string& needle) { expect_config_error(c, text, needle); };
   const std::string grid = "grid: {min: [0, 0, 0], max: [1, 1, 1]}\n";
   fails(grid + "robot: {max_rnage: 3}\n", c + ":2: robot.max_rnage: unknown key (allowed: camera, min_range, ");
   fails(grid + "human:\n  occupancy: {p_hot: 0.7}\n", c + ":3: human.occupancy.p_hot: unknown key");
@@ -129,10 +132,7 @@ TEST(Config, StrictKeysAndBadValues) {
 TEST(Config, OversizedGridsSayHowLarge) {
   TempDir dir;
   const std::string c = (dir / "c.yaml").string();
-  auto fails = [&](const std::string& text, const std::string& needle) {
-    write_text(c, text);
-    expect_error<std::invalid_argument>([&] { load_map_config(c); }, needle);
-  };
+  auto fails = [&](const std::string& text, const std::string& needle) { expect_config_error(c, text, needle); };
   fails("grid: {min: [0, 0, 0], max: [1000000, 1000000, 1000000], resolution: 0.01}\n",
         c + ":1: grid: grid of 100000000 x 100000000 x 100000000 cells of 0.01 m has 1e+24 cells (9e+15 GB), "
             "more than the limit of 2^31");
