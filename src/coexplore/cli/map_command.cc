@@ -7,10 +7,9 @@
 #include <vector>
 
 #include "coexplore/cli/commands.h"
-#include "coexplore/io/config.h"
+#include "coexplore/engine/explorer_config.h"
 #include "coexplore/experiments/map_fusion.h"
 #include "coexplore/io/observation.h"
-#include "coexplore/base/config_file.h"
 
 namespace coexplore::cli {
 namespace {
@@ -20,15 +19,9 @@ struct MapArgs {
   std::vector<std::string> robots;
 };
 
-// Top-level sections other layers read from the same config files; `map`
-// accepts them without reading them, and rejects any other unknown key.
-constexpr std::string_view kOtherLayerSections[] = {"objective", "planning", "sim", "study"};
-
 void run_map(const MapArgs& args) {
-  ConfigFile file(args.config);
-  const MapConfig config = parse_map_config(file);
-  for (auto s : kOtherLayerSections) file.allow(s);
-  file.finish();
+  // The engine's config file (what `replay` and Python's load_config take), checked whole.
+  const MapConfig config = load_explorer_config(args.config).map;
 
   const ObservationSpec human = read_observation_file(args.human);
   std::vector<ObservationSpec> robots;

@@ -38,8 +38,16 @@ ExplorerConfig parse_explorer_config(ConfigFile& file) {
   return c;
 }
 
+void finish_explorer_config(ConfigFile& file) {
+  for (std::string_view s : kExplorerConfigSections) file.allow(s);
+  file.finish();
+}
+
 ExplorerConfig load_explorer_config(const std::filesystem::path& path) {
-  return load_config_file(path, parse_explorer_config);
+  ConfigFile file(path);
+  ExplorerConfig c = parse_explorer_config(file);
+  finish_explorer_config(file);
+  return c;
 }
 
 }  // namespace coexplore

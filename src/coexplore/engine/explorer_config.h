@@ -1,9 +1,13 @@
 #pragma once
 // Everything the engine is built from, and its YAML sections: the map
 // sections of io/config.h (grid, robot, human) plus `objective` and
-// `planning`, all optional but the grid.
+// `planning`, all optional but the grid. The same file also carries the
+// sections of the engine's clients (kExplorerConfigSections); every command
+// that takes an engine config reads it through load_explorer_config, or
+// parse_explorer_config + its own sections + finish_explorer_config.
 
 #include <filesystem>
+#include <string_view>
 
 #include "coexplore/base/config_file.h"
 #include "coexplore/io/config.h"
@@ -32,7 +36,25 @@ struct ExplorerConfig {
 /// (errors name the file, section and key). Does not call file.finish().
 ExplorerConfig parse_explorer_config(ConfigFile& file);
 
-/// A file holding only those sections: parse_explorer_config + finish().
+/// Every top-level section an engine config file may hold. Each command that
+/// takes such a file (`coexplore map`, `coexplore replay`, Python's
+/// load_config, the ROS nodes) accepts all of them, so that one file serves
+/// them all (a recording's config.yaml maps as well as it replays); each
+/// command checks the sections it reads and accepts the others unread.
+inline constexpr std::string_view kExplorerConfigSections[] = {
+    "grid",      "robot", "human",  // the map (io/config.h), read by every command
+    "objective", "planning",        // the objective and the planner
+    "replay",                       // coexplore replay's options (experiments/replay.h)
+    "sim",       "study",           // read by none; accepted so that the files carrying them keep loading
+};
+
+/// Rejects the first top-level key of `file` that is no section of
+/// kExplorerConfigSections: "FILE:LINE: key: unknown top-level key (known: ...)".
+/// Call once every section the caller reads has been read.
+void finish_explorer_config(ConfigFile& file);
+
+/// An engine config file: parse_explorer_config + finish_explorer_config (the
+/// clients' sections are accepted unread).
 ExplorerConfig load_explorer_config(const std::filesystem::path& path);
 
 }  // namespace coexplore

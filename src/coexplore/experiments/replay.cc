@@ -28,8 +28,7 @@ ReplayConfig load_replay_config(const fs::path& path) {
   if (!(c.max_pose_gap >= 0.0 && std::isfinite(c.max_pose_gap))) {
     r.fail("max_pose_gap", fmt::format("must be >= 0 s, got {}", c.max_pose_gap));
   }
-  for (const char* other : {"sim", "study"}) file.allow(other);  // as `coexplore map` accepts them
-  file.finish();
+  finish_explorer_config(file);
   return c;
 }
 

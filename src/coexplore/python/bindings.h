@@ -120,7 +120,7 @@ py::object to_python(const nlohmann::json& j);
 /// A str or os.PathLike as a filesystem path (TypeError otherwise).
 std::string to_path(py::handle obj);
 
-/// The config `coexplore map` takes, at a str or os.PathLike path (config.cc).
+/// The engine config `coexplore map` and `coexplore replay` take, at a str or os.PathLike path.
 ExplorerConfig load_config(py::object path);
 
 // ---- one per file ----

@@ -5,25 +5,10 @@
 #include <cmath>
 #include <string>
 
-#include "coexplore/base/config_file.h"
 #include "coexplore/python/bindings.h"
 
 namespace coexplore::python {
-namespace {
-
-// The sections other layers read from the same files (`coexplore map` accepts
-// them too), so that every file `coexplore map` takes loads here.
-constexpr std::string_view kOtherSections[] = {"sim", "study"};
-
-}  // namespace
-
-ExplorerConfig load_config(py::object path) {
-  ConfigFile file(to_path(path));
-  ExplorerConfig c = parse_explorer_config(file);
-  for (auto s : kOtherSections) file.allow(s);
-  file.finish();
-  return c;
-}
+ExplorerConfig load_config(py::object path) { return load_explorer_config(to_path(path)); }
 
 namespace {
 
@@ -109,9 +94,9 @@ void bind_config(py::module_& m) {
       });
 
   m.def("load_config", &load_config, py::arg("path"),
-        "Reads the config `coexplore map` takes: grid (required), human, robot, and optional objective and "
-        "planning sections (sim and study sections are accepted and ignored). Errors are ValueError with the "
-        "one-line FILE:LINE: section.key: problem message.");
+        "Reads an engine config, the file `coexplore map` and `coexplore replay` take: grid (required), human, "
+        "robot, objective and planning (the replay section, and sim and study, are accepted unread). Errors are "
+        "ValueError with the commands' one-line FILE:LINE: section.key: problem message.");
 }
 
 }  // namespace coexplore::python

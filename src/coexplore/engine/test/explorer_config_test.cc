@@ -40,7 +40,31 @@ TEST(ExplorerConfigFile, MistakesNameFileLineAndKey) {
   EXPECT_EQ(error_of("planning:\n  mapping_rate_hz: [10]\n"),
             f + ":3: planning.mapping_rate_hz: expected a number, got a list");
   EXPECT_EQ(error_of("objective: {max_range: 0}\n"), f + ":2: objective: max_range must be positive, got 0");
-  EXPECT_EQ(error_of("study: {}\n").rfind(f + ":2: study: unknown top-level key (known: ", 0), 0u);
+  EXPECT_EQ(error_of("objective: {}\nrepaly: {objective: oavi}\n"),
+            f + ":3: repaly: unknown top-level key (known: grid, human, objective, planning, replay, robot, sim, study)");
+}
+
+TEST(ExplorerConfigFile, AcceptsEveryCommandsSectionsUnread) {
+  // One file serves `coexplore map`, `coexplore replay`, Python and ROS: the
+  // sections the engine does not read are accepted as they are.
+  TempDir dir;
+  std::string text = kGrid;
+  for (std::string_view s : kExplorerConfigSections) {
+    if (s != "grid" && s != "replay") text += std::string(s) + ": {}\n";
+  }
+  write_text(dir / "e.yaml", text + "replay: {objective: best, whatever: 1}\n");
+  EXPECT_NO_THROW(load_explorer_config(dir / "e.yaml"));
+  // A caller that reads a section of its own still gets the unknown-key check.
+  write_text(dir / "f.yaml", std::string(kGrid) + "mine: {}\nextra: 1\n");
+  ConfigFile file(dir / "f.yaml");
+  (void)parse_explorer_config(file);
+  (void)file.section("mine");
+  try {
+    finish_explorer_config(file);
+    ADD_FAILURE() << "extra accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind((dir / "f.yaml").string() + ":3: extra: unknown top-level key", 0), 0u);
+  }
 }
 
 }  // namespace
