@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "coexplore/engine/explorer.h"
@@ -25,6 +26,17 @@ namespace coexplore::python {
 
 namespace py = pybind11;
 
+/// Runs f() with the GIL released and `mutex` held, and returns its result
+/// (a C++ value: f must touch no Python object). Every read and change of
+/// engine state goes through it, so a thread that waits for an engine busy on
+/// another thread never stops the other Python threads.
+template <class F>
+auto without_gil_locked(std::mutex& mutex, F&& f) {
+  py::gil_scoped_release release;
+  std::lock_guard lock(mutex);
+  return std::forward<F>(f)();
+}
+
 /// A depth camera and the metres per unit of its uint16 images.
 struct PyCamera {
   DepthCamera camera;
@@ -34,8 +46,8 @@ struct PyCamera {
 /// A map as Python sees it: the grid (an engine's, or owned when it is a
 /// finished trial's), the config it was built with, and the ROI as one byte
 /// per cell. The grid keeps the ROI as a bit of its flag bytes, which numpy
-/// cannot view; roi is that bit, refreshed in place whenever the ROI can change
-/// (a human view), so a Python view of it stays current.
+/// cannot view; roi is that bit, copied in place whenever the ROI changed
+/// (sync_roi), so a Python view of it stays current.
 class MapData {
  public:
   /// An engine's map: `explorer` and `mutex` outlive this object.
@@ -49,12 +61,18 @@ class MapData {
   /// them when its objective does not read them (ExplorerConfig::always_update_distance).
   bool keeps_distance() const { return keeps_distance_; }
   const uint8_t* roi_data() const { return roi_.data(); }
-  /// Copies the grid's ROI bit into roi (call with the engine locked).
-  void refresh_roi();
+  /// Copies the grid's ROI bit into roi if the engine's ROI changed since the
+  /// last copy (its human views, which mark the ROI as they are added, changed
+  /// in number). Call with the engine locked; Engine::locked does after every use.
+  void sync_roi();
   /// The stats.json keys: the engine's stats(), or map_stats_json for an owned map.
   nlohmann::json stats() const;
-  /// Serialises readers of the grid with the engine's changes (a no-op lock for an owned map).
-  std::unique_lock<std::mutex> lock() const { return std::unique_lock<std::mutex>(*mutex_); }
+  /// f() without the GIL, serialised with the engine's changes (without_gil_locked;
+  /// an owned map has a lock of its own).
+  template <class F>
+  auto locked(F&& f) const {
+    return without_gil_locked(*mutex_, std::forward<F>(f));
+  }
 
  private:
   std::unique_ptr<OccupancyGrid> owned_;
@@ -65,12 +83,27 @@ class MapData {
   std::unique_ptr<std::mutex> own_mutex_;
   std::mutex* mutex_;
   std::vector<uint8_t> roi_;
+  size_t roi_views_copied_ = 0;
+
+  void copy_roi();
 };
 
-/// Python's Explorer: the engine, its map and the lock that serialises the
-/// calls that change it (they run without the GIL).
+/// Python's Explorer: the engine, its map and the lock that serialises every
+/// use of it (explorer.h asks its callers for that).
 struct Engine : std::enable_shared_from_this<Engine> {
   Engine(const ExplorerConfig& config, const std::string& objective);
+  /// f(explorer) without the GIL and under the engine's lock: the only way the
+  /// binding reaches the engine after construction.
+  template <class F>
+  auto locked(F&& f) {
+    return without_gil_locked(mutex, [&] {
+      struct SyncRoi {  // also when f throws: a view may have marked the ROI before failing
+        MapData& map;
+        ~SyncRoi() { map.sync_roi(); }
+      } sync{map};
+      return f(explorer);
+    });
+  }
   std::mutex mutex;
   Explorer explorer;
   MapData map;

@@ -46,20 +46,17 @@ py::dict add_frame(Engine& e, bool human, double t, py::object pose_obj, py::obj
     const std::string name = fmt::format("{}: points", call);
     const Points p(points, name.c_str());
     const PointFrame f = to_frame(frame);
-    py::gil_scoped_release release;
-    std::lock_guard lock(e.mutex);
-    r = human ? e.explorer.add_human_view(t, pose, p.span(), f) : e.explorer.add_robot_frame(t, pose, p.span(), f);
-    if (human) e.map.refresh_roi();
+    r = e.locked([&](Explorer& x) {
+      return human ? x.add_human_view(t, pose, p.span(), f) : x.add_robot_frame(t, pose, p.span(), f);
+    });
   } else {
     if (!camera) throw std::invalid_argument(fmt::format("{}: depth needs its camera", call));
     if (frame != "camera") throw std::invalid_argument(fmt::format("{}: a depth image is in the camera frame", call));
     const std::string name = fmt::format("{}: depth", call);
     const DepthImage image = to_depth(depth, *camera, name.c_str());
-    py::gil_scoped_release release;
-    std::lock_guard lock(e.mutex);
-    r = human ? e.explorer.add_human_view(t, pose, image, camera->camera)
-              : e.explorer.add_robot_frame(t, pose, image, camera->camera);
-    if (human) e.map.refresh_roi();
+    r = e.locked([&](Explorer& x) {
+      return human ? x.add_human_view(t, pose, image, camera->camera) : x.add_robot_frame(t, pose, image, camera->camera);
+    });
   }
   return report_dict(r);
 }
@@ -77,9 +74,7 @@ RobotState state_from(py::object position, double yaw, py::object velocity) {
 }
 
 Plan plan_with(Engine& e, double t, const RobotState& state) {
-  py::gil_scoped_release release;
-  std::lock_guard lock(e.mutex);
-  return e.explorer.plan(t, state);
+  return e.locked([&](Explorer& x) { return x.plan(t, state); });
 }
 
 py::array trajectory_array(const Plan& p) {
@@ -226,10 +221,7 @@ void bind_engine(py::module_& m) {
           "accelerations the next motion starts from).")
       .def(
           "reference_state",
-          [](Engine& e, double t) {
-            std::lock_guard lock(e.mutex);
-            return e.explorer.reference_state(t);
-          },
+          [](Engine& e, double t) { return e.locked([&](const Explorer& x) { return x.reference_state(t); }); },
           py::arg("t"),
           "The committed motion's reference state at time t (its end pose at rest after its duration); "
           "RuntimeError before the first plan.")
@@ -237,20 +229,24 @@ void bind_engine(py::module_& m) {
           "save",
           [](Engine& e, py::object dir) {
             const std::string path = to_path(dir);
-            py::gil_scoped_release release;
-            std::lock_guard lock(e.mutex);
-            e.explorer.save(path);
+            e.locked([&](const Explorer& x) { x.save(path); });
           },
           py::arg("dir"), "Writes dir/map.bt, cells.ply and stats.json together, as `coexplore map` does.")
       .def_property_readonly(
           "map", [](Engine& e) { return std::shared_ptr<MapData>(e.shared_from_this(), &e.map); },
           "The shared map (always the same object; it and its views keep the engine alive).")
       .def("stats", [](py::object self) { return self.attr("map").attr("stats")(); }, "Map.stats() of the engine's map.")
-      .def_property_readonly("config", [](const Engine& e) { return e.explorer.config(); }, "The engine's Config.")
-      .def_property_readonly("objective", [](const Engine& e) { return std::string(e.explorer.objective().name()); },
-                             "The objective's name.")
+      .def_property_readonly("config", [](Engine& e) { return e.locked([](const Explorer& x) { return x.config(); }); },
+                             "The engine's Config.")
+      .def_property_readonly(
+          "objective", [](Engine& e) { return e.locked([](const Explorer& x) { return std::string(x.objective().name()); }); },
+          "The objective's name.")
       .def(
-          "roi_contains", [](const Engine& e, py::object p) { return e.explorer.roi_contains(to_vec3(p, "roi_contains: point")); },
+          "roi_contains",
+          [](Engine& e, py::object p) {
+            const Eigen::Vector3d point = to_vec3(p, "roi_contains: point");
+            return e.locked([&](const Explorer& x) { return x.roi_contains(point); });
+          },
           py::arg("point"), "Whether a world point lies in the union of the human views' frusta.");
 }
 

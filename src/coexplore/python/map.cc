@@ -33,11 +33,17 @@ MapData::MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config, con
       own_mutex_(std::make_unique<std::mutex>()),
       mutex_(own_mutex_.get()),
       roi_(static_cast<size_t>(grid_->num_cells()), 0) {
-  refresh_roi();
+  copy_roi();
 }
 
-void MapData::refresh_roi() {
+void MapData::copy_roi() {
   for (int64_t i = 0; i < grid_->num_cells(); ++i) roi_[static_cast<size_t>(i)] = grid_->roi(i) ? 1 : 0;
+}
+
+void MapData::sync_roi() {
+  if (!explorer_ || explorer_->roi_views().size() == roi_views_copied_) return;
+  copy_roi();
+  roi_views_copied_ = explorer_->roi_views().size();
 }
 
 nlohmann::json MapData::stats() const { return explorer_ ? explorer_->stats() : map_stats_json(*grid_); }
@@ -103,26 +109,17 @@ void bind_map(py::module_& m) {
       .def(
           "state",
           [](const MapData& d) {
-            std::vector<uint8_t> codes(static_cast<size_t>(d.grid().num_cells()));
-            {
-              py::gil_scoped_release release;
-              auto lock = d.lock();
-              for (int64_t i = 0; i < d.grid().num_cells(); ++i) codes[i] = static_cast<uint8_t>(d.grid().state(i));
-            }
+            const std::vector<uint8_t> codes = d.locked([&] {
+              std::vector<uint8_t> c(static_cast<size_t>(d.grid().num_cells()));
+              for (int64_t i = 0; i < d.grid().num_cells(); ++i) c[i] = static_cast<uint8_t>(d.grid().state(i));
+              return c;
+            });
             return grid_array(codes, d.grid().geometry().dims());
           },
           "A fresh uint8 (nx, ny, nz) array of cell codes: 0 unknown, 1 free, 2 occupied (log-odds >= 0).")
       .def(
           "stats",
-          [](const MapData& d) {
-            nlohmann::json j;
-            {
-              py::gil_scoped_release release;
-              auto lock = d.lock();
-              j = d.stats();
-            }
-            return to_python(j);
-          },
+          [](const MapData& d) { return to_python(d.locked([&] { return d.stats(); })); },
           "The stats.json of Explorer.save as a dict: cell counts (unknown, free, occupied, roi, roi_*), "
           "map_entropy_bits, roi_entropy_bits, grid, and for an engine's map objective, human_views, "
           "robot_frames and plans.")
@@ -136,9 +133,11 @@ void bind_map(py::module_& m) {
       .def_property_readonly("origin", [](const MapData& d) {
             return rows_array<double>({d.grid().geometry().min()}, true);
           }, "The grid's lower corner (m): cell (0, 0, 0) spans origin .. origin + resolution.")
-      .def_property_readonly("map_entropy_bits", [](const MapData& d) { auto l = d.lock(); return d.grid().map_entropy_bits(); },
+      .def_property_readonly("map_entropy_bits",
+                             [](const MapData& d) { return d.locked([&] { return d.grid().map_entropy_bits(); }); },
                              "Sum of the cells' binary entropies (bits; an unknown cell counts 1).")
-      .def_property_readonly("roi_entropy_bits", [](const MapData& d) { auto l = d.lock(); return d.grid().roi_entropy_bits(); },
+      .def_property_readonly("roi_entropy_bits",
+                             [](const MapData& d) { return d.locked([&] { return d.grid().roi_entropy_bits(); }); },
                              "The same sum over the ROI cells.")
       .def_property_readonly("config", [](const MapData& d) { return d.config(); },
                              "The Config the map was built with (score_viewpoints scores with its objective settings).")

@@ -31,10 +31,7 @@ void bind_objective(py::module_& m) {
       "score_viewpoints",
       [](const MapData& map, const std::string& objective, py::object poses) {
         const std::vector<Eigen::Isometry3d> viewpoints = to_poses(poses, "score_viewpoints: poses");
-        std::vector<double> scores;
-        {
-          py::gil_scoped_release release;
-          auto lock = map.lock();
+        const std::vector<double> scores = map.locked([&] {
           const ExplorerConfig& c = map.config();
           // Built as the engine builds its own, so the planner's scores are reproduced.
           const auto obj = make_objective(objective, c.objective, c.map.robot.camera, map.grid().geometry());
@@ -43,8 +40,8 @@ void bind_objective(py::module_& m) {
                 "score_viewpoints: objective '{}' reads eq. 1's distances, which this map's engine did not keep "
                 "(its objective does not read them); use an 'oavi' engine or set always_update_distance",
                 objective));
-          scores = score_viewpoints(*obj, map.grid(), viewpoints);
-        }
+          return score_viewpoints(*obj, map.grid(), viewpoints);
+        });
         return scores_array(scores);
       },
       py::arg("map"), py::arg("objective"), py::arg("poses"),

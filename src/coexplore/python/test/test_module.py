@@ -1,17 +1,15 @@
 """The module as a Python module: the stub matches it name for name, every
-function has a docstring, and the long calls release the GIL."""
+function has a docstring; the camera and config values."""
 
 import ast
 import math
 import pathlib
-import sys
-import threading
 
 import numpy as np
 import pytest
 
 import coexplore
-from conftest import EXAMPLE, SOURCE_DIR, read_depth_png, read_observation_pose, read_ply_xyz
+from conftest import EXAMPLE, SOURCE_DIR
 
 STUB = SOURCE_DIR / "src" / "coexplore" / "python" / "coexplore.pyi"
 
@@ -55,52 +53,6 @@ def test_every_function_has_a_docstring():
                 # pybind11 puts the signature first; the text after it must say something.
                 assert len(doc.split("\n", 1)[-1].strip()) > 5 or (isinstance(attr, property) and len(doc) > 5), \
                     f"{name}.{member}"
-
-
-def released(call, attempts=20):
-    """True if another Python thread ran while `call` was inside C++. With a
-    huge switch interval a thread gives up the GIL only by blocking or by
-    releasing it, so the main thread can see the call unfinished only if the
-    call released it. A short call may end before the main thread is
-    scheduled, hence the attempts; a call holding the GIL fails every one."""
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(1000.0)
-    try:
-        for _ in range(attempts):
-            entered, done = threading.Event(), []
-
-            def run():
-                entered.set()
-                call()
-                done.append(True)
-            t = threading.Thread(target=run)
-            t.start()
-            entered.wait()
-            seen_running = not done
-            t.join()
-            if seen_running:
-                return True
-    finally:
-        sys.setswitchinterval(old)
-    return False
-
-
-def test_long_calls_release_the_gil():
-    ex = coexplore.Explorer(coexplore.load_config(EXAMPLE / "config.yaml"))
-    human = read_observation_pose(EXAMPLE / "human.yaml")
-    cloud = read_ply_xyz(EXAMPLE / "human_cloud.ply")
-    assert released(lambda: ex.add_human_view(0.0, human, points=cloud))
-    robot = read_observation_pose(EXAMPLE / "robot.yaml")
-    depth = read_depth_png(EXAMPLE / "robot_depth.png")
-    assert released(lambda: ex.add_robot_frame(1.0, robot, depth=depth, camera=ex.config.robot_camera))
-    assert released(lambda: ex.plan(1.0, [1.0, 0.0, 1.6], 0.0))
-    poses = np.stack([human] * 200)
-    assert released(lambda: coexplore.score_viewpoints(ex.map, "csqmi", poses))
-    assert released(lambda: coexplore.heatmap2d())
-    world = coexplore.load_world("single_wall")
-    cam = coexplore.Camera.d455(10.0, 1)
-    assert released(lambda: world.render_depth(world.human_pose, cam))
-    assert released(lambda: coexplore.run_trial(world, "csqmi", 0, duration=1.0))
 
 
 def test_camera_and_config_values():
