@@ -47,7 +47,7 @@ struct TrialResult {
   std::shared_ptr<MapData> map;
 };
 
-TrialResult run_py_trial(py::object env, const std::string& objective, uint64_t seed, std::optional<double> duration,
+TrialResult simulate_py_trial(py::object env, const std::string& objective, uint64_t seed, std::optional<double> duration,
                          py::object config) {
   TrialConfig tc = config.is_none() ? default_study_config().trial
                    : py::isinstance<TrialConfig>(config) ? config.cast<TrialConfig>()
@@ -199,11 +199,24 @@ void bind_sim(py::module_& m) {
                     "N x 3 float32 robot positions at every mapping step (trajectory.ply).")
       .def_readonly("map", &TrialResult::map, "The final map.");
 
-  m.def("run_trial", &run_py_trial, py::arg("env"), py::arg("objective"), py::arg("seed"),
+  m.def(
+      "run_trial",
+      [](py::object env, const std::string& objective, uint64_t seed, std::optional<double> duration,
+         py::object config) {
+        TrialResult r = simulate_py_trial(env, objective, seed, duration, config);
+        return py::make_tuple(r.series, r.summary);
+      },
+      py::arg("env"), py::arg("objective"), py::arg("seed"), py::arg("duration") = py::none(),
+      py::arg("config") = py::none(),
+      "Runs one simulated trial as `coexplore trial` does: env a World or a world name / YAML, objective "
+      "'csqmi', 'roi_csqmi' or 'oavi', duration in simulated seconds (None: the config's), config None (the "
+      "defaults), a study config path or a TrialConfig. Returns (series, summary): the per-second time series "
+      "(timeseries.csv) as a dict of float64 arrays t, roi_entropy, map_entropy, x, y, z, yaw, plan_ms, and "
+      "summary.json as a dict. simulate_trial gives the trajectory and the final map too.");
+  m.def("simulate_trial", &simulate_py_trial, py::arg("env"), py::arg("objective"), py::arg("seed"),
         py::arg("duration") = py::none(), py::arg("config") = py::none(),
-        "Runs one simulated trial as `coexplore trial` does: env a World or a world name / YAML, objective "
-        "'csqmi', 'roi_csqmi' or 'oavi', duration in simulated seconds (None: the config's), config None (the "
-        "defaults), a study config path or a TrialConfig. Returns a TrialResult.");
+        "run_trial's trial, with everything it leaves: a TrialResult with the series and summary of run_trial, "
+        "the robot's position at every mapping step and the final map.");
 }
 
 }  // namespace coexplore::python

@@ -24,6 +24,7 @@ import coexplore
 from conftest import read_ply_xyz, run_cli
 
 ENV, OBJECTIVE, SEED, DURATION = "single_wall", "oavi", 3, 60.0
+TIMING = {"wall_s", "plan_ms_mean", "plan_ms_std"}  # summary keys of wall-clock time
 
 
 def drive(world, tc, objective, seed, duration, depth=False):
@@ -118,9 +119,9 @@ def test_the_python_loop_equals_coexplore_trial(driven, cli_trial, tmp_path):
     assert (tmp_path / "map" / "map.bt").read_bytes() == (cli_trial / "map.bt").read_bytes()
 
 
-def test_run_trial_equals_the_loop_and_the_cli(world, driven, cli_trial):
+def test_simulate_trial_equals_the_loop_and_the_cli(world, driven, cli_trial):
     ex, rows, trajectory, _ = driven
-    r = coexplore.run_trial(world, OBJECTIVE, SEED, DURATION)
+    r = coexplore.simulate_trial(world, OBJECTIVE, SEED, DURATION)
     for i, name in enumerate(["t", "roi_entropy", "map_entropy", "x", "y", "z", "yaw"]):
         np.testing.assert_array_equal(r.series[name], rows[:, i], err_msg=name)
     assert r.series["plan_ms"][:-1].min() > 0 and r.series["plan_ms"][-1] == 0  # no plan at the end
@@ -128,9 +129,23 @@ def test_run_trial_equals_the_loop_and_the_cli(world, driven, cli_trial):
     for name in ["log_odds", "distance", "roi"]:
         np.testing.assert_array_equal(getattr(r.map, name), getattr(ex.map, name), err_msg=name)
     summary = json.loads((cli_trial / "summary.json").read_text())
-    timing = {"wall_s", "plan_ms_mean", "plan_ms_std"}
-    assert {k: v for k, v in r.summary.items() if k not in timing} == \
-        {k: v for k, v in summary.items() if k not in timing}
+    assert {k: v for k, v in r.summary.items() if k not in TIMING} == \
+        {k: v for k, v in summary.items() if k not in TIMING}
+
+
+def test_run_trial_returns_arrays_and_a_dict(world):
+    result = coexplore.run_trial(world, OBJECTIVE, SEED, 3.0)
+    assert type(result) is tuple and len(result) == 2
+    series, summary = result
+    full = coexplore.simulate_trial(world, OBJECTIVE, SEED, 3.0)
+    assert type(series) is dict and sorted(series) == sorted(full.series)
+    for name, column in series.items():
+        assert isinstance(column, np.ndarray) and column.dtype == np.float64 and column.shape == (4,), name
+        if name != "plan_ms":
+            np.testing.assert_array_equal(column, full.series[name], err_msg=name)
+    assert type(summary) is dict
+    assert {k: v for k, v in summary.items() if k not in TIMING} == \
+        {k: v for k, v in full.summary.items() if k not in TIMING}
 
 
 def test_render_depth_path(world, tmp_path):

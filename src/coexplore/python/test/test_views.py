@@ -53,7 +53,6 @@ def test_views_are_read_only_and_zero_copy():
         assert not view.flags.writeable and not view.flags.owndata
         with pytest.raises(ValueError):
             view[0, 0, 0] = 1
-    assert np.shares_memory(m.log_odds, m.log_odds)  # two views of one buffer
     assert m.log_odds.__array_interface__["data"][0] == ex.map.log_odds.__array_interface__["data"][0]
     assert m.state().flags.owndata  # state() is a fresh array of codes
 
@@ -76,7 +75,7 @@ def test_a_view_keeps_the_engine_alive():
 
 
 def test_a_finished_trial_map_is_viewed_too():
-    trial = coexplore.run_trial("single_wall", "oavi", 0, duration=1.0)
+    trial = coexplore.simulate_trial("single_wall", "oavi", 0, duration=1.0)
     m = trial.map
     assert m.log_odds.shape == m.shape and not m.log_odds.flags.writeable
     assert m.stats()["roi"] == m.roi.sum() > 0
