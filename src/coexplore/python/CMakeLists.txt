@@ -6,12 +6,17 @@ set_target_properties(coexplore_python PROPERTIES OUTPUT_NAME coexplore)
 target_compile_options(coexplore_python PRIVATE -Wall -Wextra)
 target_compile_definitions(coexplore_python PRIVATE COEXPLORE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(coexplore_python PRIVATE coexplore_experiments coexplore_sim coexplore_engine)
-# The stub beside the module, so the build tree is importable and type-checkable as installed.
+# The stub as a PEP 561 stub-only package beside the module,
+# coexplore-stubs/__init__.pyi: type checkers (mypy, pyright) take a stub of
+# an installed module from such a package, never from a lone coexplore.pyi
+# beside it, and the import system does not see it. The build tree has the
+# layout of the install tree, so both import and type-check alike.
 add_custom_command(TARGET coexplore_python POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -E make_directory $<TARGET_FILE_DIR:coexplore_python>/coexplore-stubs
                    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/coexplore.pyi
-                           $<TARGET_FILE_DIR:coexplore_python>/coexplore.pyi)
+                           $<TARGET_FILE_DIR:coexplore_python>/coexplore-stubs/__init__.pyi)
 install(TARGETS coexplore_python LIBRARY DESTINATION ${COEXPLORE_PYTHON_INSTALL_DIR})
-install(FILES coexplore.pyi DESTINATION ${COEXPLORE_PYTHON_INSTALL_DIR})
+install(FILES coexplore.pyi DESTINATION ${COEXPLORE_PYTHON_INSTALL_DIR}/coexplore-stubs RENAME __init__.pyi)
 
 if(COEXPLORE_BUILD_TESTS)
   # pytest with Debian's interpreter, one ctest test per file: the module from

@@ -1,5 +1,6 @@
 """`cmake --install` puts the module where /usr/bin/python3 finds it under the
-prefix; it imports from there with nothing of the build tree on the path."""
+prefix, with its stub where type checkers find it; it imports and type-checks
+from there with nothing of the build tree on the path."""
 
 import os
 import pathlib
@@ -9,6 +10,7 @@ import sysconfig
 import pytest
 
 from conftest import EXAMPLE
+from test_typing import check_with_mypy
 
 
 def test_import_from_an_installed_tree(tmp_path):
@@ -21,8 +23,8 @@ def test_import_from_an_installed_tree(tmp_path):
     assert r.returncode == 0, r.stderr
     site = prefix / rel
     names = sorted(p.name for p in site.iterdir())
-    assert "coexplore.pyi" in names
-    assert [n for n in names if n.endswith(".so")] == ["coexplore" + sysconfig.get_config_var("EXT_SUFFIX")]
+    assert names == sorted(["coexplore" + sysconfig.get_config_var("EXT_SUFFIX"), "coexplore-stubs"])
+    assert [p.name for p in (site / "coexplore-stubs").iterdir()] == ["__init__.pyi"]
     script = (
         "import coexplore, sys\n"
         "print(coexplore.__file__)\n"
@@ -35,6 +37,9 @@ def test_import_from_an_installed_tree(tmp_path):
     lines = r.stdout.splitlines()
     assert pathlib.Path(lines[0]).resolve().parent == site.resolve()
     assert lines[1] == "(40, 40, 16)"
+    # Type checkers find the installed stub.
+    (tmp_path / "typing").mkdir()
+    check_with_mypy(site, tmp_path / "typing")
 
 
 def test_the_default_prefix_is_on_debians_path():

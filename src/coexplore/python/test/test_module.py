@@ -38,7 +38,8 @@ def test_the_stub_matches_the_module():
     assert functions == module_functions
     for name, members in classes.items():
         assert public(getattr(coexplore, name)) == members - {"__init__"}, name
-    assert (pathlib.Path(coexplore.__file__).parent / "coexplore.pyi").read_text() == STUB.read_text()
+    # The build tree holds it as installed: a stub-only package beside the module.
+    assert (pathlib.Path(coexplore.__file__).parent / "coexplore-stubs" / "__init__.pyi").read_text() == STUB.read_text()
 
 
 def test_every_function_has_a_docstring():
