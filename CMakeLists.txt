@@ -28,27 +28,36 @@ if(COEXPLORE_SANITIZE)
 endif()
 include(cmake/Layer.cmake)
 
-# The Python module (src/coexplore/python), for Debian's /usr/bin/python3: on
-# by default when pybind11-dev and python3-dev are installed; everything else
-# builds without them. The module links the static layers, so they are built
-# position-independent (same results; DECISIONS.md, Python bindings).
+# The Python module (src/coexplore/python), for Debian's /usr/bin/python3.
+# COEXPLORE_PYTHON=AUTO (the default) builds it when pybind11-dev and
+# python3-dev are installed, decided afresh at every configure: installing
+# them and re-running cmake turns it on. ON requires them, OFF leaves it out
+# (a build directory keeps the value it was given). The module links the
+# static layers, so they are built position-independent (same results;
+# DECISIONS.md, Python bindings).
+set(COEXPLORE_PYTHON AUTO CACHE STRING "Build the coexplore Python module (pybind11): AUTO, ON or OFF")
+set_property(CACHE COEXPLORE_PYTHON PROPERTY STRINGS AUTO ON OFF)
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
 endif()
-find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
-if(Python3_FOUND)
-  find_package(pybind11 2.6 CONFIG QUIET)
-endif()
-if(Python3_FOUND AND pybind11_FOUND)
-  option(COEXPLORE_PYTHON "Build the coexplore Python module (pybind11)" ON)
-else()
-  option(COEXPLORE_PYTHON "Build the coexplore Python module (pybind11)" OFF)
-endif()
-if(COEXPLORE_PYTHON)
-  if(NOT (Python3_FOUND AND pybind11_FOUND))
-    message(FATAL_ERROR "COEXPLORE_PYTHON needs Python 3 development files and pybind11 "
-                        "(Debian: python3-dev pybind11-dev)")
+string(TOUPPER "${COEXPLORE_PYTHON}" coexplore_python_mode)
+set(COEXPLORE_BUILD_PYTHON OFF)
+if(coexplore_python_mode STREQUAL "AUTO" OR COEXPLORE_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
   endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(COEXPLORE_BUILD_PYTHON ON)
+  elseif(coexplore_python_mode STREQUAL "AUTO")
+    message(STATUS "coexplore: the Python module is left out: no pybind11 or Python development files "
+                   "(Debian: pybind11-dev python3-dev; then re-run cmake)")
+  else()
+    message(FATAL_ERROR "COEXPLORE_PYTHON=${COEXPLORE_PYTHON} needs Python 3 development files and pybind11 "
+                        "(Debian: python3-dev pybind11-dev), or COEXPLORE_PYTHON=AUTO or OFF")
+  endif()
+endif()
+if(COEXPLORE_BUILD_PYTHON)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
   # -fPIC alone lets another shared object interpose the layers' functions, so
   # GCC stops inlining them into each other (a trial ran 3.5% more
@@ -80,7 +89,7 @@ if(COEXPLORE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 include(cmake/Install.cmake)
-if(COEXPLORE_PYTHON)
+if(COEXPLORE_BUILD_PYTHON)
   add_subdirectory(src/coexplore/python)
 endif()
 

@@ -1,7 +1,7 @@
 # `cmake --install build [--prefix P]`: the layers' headers and static
 # libraries, the `coexplore` command, the figure scripts, the CMake package
 # (find_package(coexplore) -> coexplore::coexplore and coexplore::<layer>) and,
-# with COEXPLORE_PYTHON, the Python module and its stub.
+# with the Python module built (COEXPLORE_PYTHON), the module and its stub.
 include(CMakePackageConfigHelpers)
 
 # coexplore::coexplore: every layer.
@@ -48,7 +48,7 @@ install(FILES ${PROJECT_BINARY_DIR}/coexploreConfig.cmake ${PROJECT_BINARY_DIR}/
 # The Python module goes to P/lib/pythonX.Y/dist-packages: Debian's
 # /usr/bin/python3 searches that directory under /usr and /usr/local (the
 # default prefix), and any other prefix through PYTHONPATH.
-if(COEXPLORE_PYTHON)
+if(COEXPLORE_BUILD_PYTHON)
   set(COEXPLORE_PYTHON_INSTALL_DIR
       "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
       CACHE STRING "Where the Python module is installed, relative to the prefix")

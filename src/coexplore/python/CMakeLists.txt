@@ -1,6 +1,6 @@
 # The `coexplore` Python module (pybind11): a thin client of the engine, the
-# objectives and the simulator. Built when COEXPLORE_PYTHON is on (the default
-# when pybind11 and Python's development files are found).
+# objectives and the simulator. Built unless COEXPLORE_PYTHON is OFF (AUTO, the
+# default: when pybind11 and Python's development files are found).
 pybind11_add_module(coexplore_python NO_EXTRAS module.cc convert.cc config.cc map.cc engine.cc objective.cc sim.cc)
 set_target_properties(coexplore_python PROPERTIES OUTPUT_NAME coexplore)
 target_compile_options(coexplore_python PRIVATE -Wall -Wextra)
