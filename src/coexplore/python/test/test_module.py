@@ -2,8 +2,10 @@
 function has a docstring; the camera and config values."""
 
 import ast
+import inspect
 import math
 import pathlib
+import re
 
 import numpy as np
 import pytest
@@ -30,6 +32,74 @@ def public(obj):
     return {n for n in dir(obj) if not n.startswith("_")}
 
 
+def stub_signature(node):
+    """A stub def's arguments as (name, has a default) pairs, without self."""
+    args = node.args.args
+    defaulted = len(args) - len(node.args.defaults)
+    return tuple((a.arg, i >= defaulted) for i, a in enumerate(args) if a.arg != "self")
+
+
+def split_top_level(text):
+    """The comma-separated parts of a pybind11 argument list, commas inside brackets kept."""
+    parts, depth, current = [], 0, ""
+    for ch in text:
+        depth += ch in "([{"
+        depth -= ch in ")]}"
+        if ch == "," and depth == 0:
+            parts.append(current.strip())
+            current = ""
+        else:
+            current += ch
+    return [p for p in parts + [current.strip()] if p]
+
+
+def module_signatures(name, obj):
+    """The (name, has a default) pairs of every signature pybind11 wrote for
+    `obj` (one per overload), from the first lines of its docstring."""
+    pattern = re.compile(rf"^(?:\d+\. )?{re.escape(name)}\((.*)\) -> .*$", re.M)
+    signatures = set()
+    for args in pattern.findall(obj.__doc__ or ""):
+        parts = [p for p in split_top_level(args) if not p.startswith("self:")]
+        signatures.add(tuple((p.split(":")[0].strip(), " = " in p) for p in parts))
+    return signatures
+
+
+def stub_members(body):
+    """{name: [signatures]} of the defs in `body`, and {property name: has a setter}."""
+    functions, properties = {}, {}
+    for node in body:
+        if not isinstance(node, ast.FunctionDef):
+            continue
+        decorators = [ast.unparse(d) for d in node.decorator_list]
+        if "property" in decorators:
+            properties[node.name] = False
+        elif f"{node.name}.setter" in decorators:
+            properties[node.name] = True
+        else:
+            functions.setdefault(node.name, set()).add(stub_signature(node))
+    return functions, properties
+
+
+def test_the_stub_has_the_modules_signatures():
+    # Argument names and which have defaults, overload by overload; properties
+    # as properties, settable where the module's are.
+    tree = ast.parse(STUB.read_text())
+    functions, _ = stub_members(tree.body)
+    for name, signatures in functions.items():
+        assert module_signatures(name, getattr(coexplore, name)) == signatures, name
+    for node in (n for n in tree.body if isinstance(n, ast.ClassDef)):
+        cls = getattr(coexplore, node.name)
+        methods, properties = stub_members(node.body)
+        for name, signatures in methods.items():
+            assert module_signatures(name, getattr(cls, name)) == signatures, f"{node.name}.{name}"
+        for name, settable in properties.items():
+            attr = inspect.getattr_static(cls, name)
+            assert isinstance(attr, property), f"{node.name}.{name} is no property"
+            assert (attr.fset is not None) == settable, f"{node.name}.{name}"
+        module_methods = {n for n in public(cls) if not isinstance(inspect.getattr_static(cls, n), property)}
+        assert module_methods == set(methods) - {"__init__"}, node.name
+
+
 def test_the_stub_matches_the_module():
     classes, functions = stub_names()
     module_classes = {n for n in public(coexplore) if isinstance(getattr(coexplore, n), type)}
@@ -42,18 +112,29 @@ def test_the_stub_matches_the_module():
     assert (pathlib.Path(coexplore.__file__).parent / "coexplore-stubs" / "__init__.pyi").read_text() == STUB.read_text()
 
 
+def documented(name, doc):
+    """Whether each signature pybind11 wrote at the head of `doc` (one per
+    overload) is followed by a description of a few words."""
+    pieces = re.split(rf"^(?:\d+\. )?{re.escape(name)}\(.*\) -> .*$", doc or "", flags=re.M)
+    return len(pieces) > 1 and all(len(p.strip()) > 10 for p in pieces[1:])
+
+
 def test_every_function_has_a_docstring():
     assert coexplore.__doc__
+    constructible = {name for name, members in stub_names()[0].items() if "__init__" in members}
     for name in public(coexplore):
         obj = getattr(coexplore, name)
+        if not isinstance(obj, type):
+            assert documented(name, obj.__doc__), name
+            continue
         assert obj.__doc__ and len(obj.__doc__.strip()) > 10, name
-        if isinstance(obj, type):
-            for member in public(obj):
-                attr = getattr(obj, member)
-                doc = attr.__doc__ or ""
-                # pybind11 puts the signature first; the text after it must say something.
-                assert len(doc.split("\n", 1)[-1].strip()) > 5 or (isinstance(attr, property) and len(doc) > 5), \
-                    f"{name}.{member}"
+        members = public(obj) | ({"__init__"} if name in constructible else set())
+        for member in members:
+            attr = inspect.getattr_static(obj, member)
+            if isinstance(attr, property):
+                assert attr.__doc__ and len(attr.__doc__.strip()) > 5, f"{name}.{member}"
+            else:
+                assert documented(member, getattr(obj, member).__doc__), f"{name}.{member}"
 
 
 def test_camera_and_config_values():
