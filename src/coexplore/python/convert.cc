@@ -148,6 +148,16 @@ DepthImage to_depth(py::handle obj, const PyCamera& camera, const char* what) {
   } else if (holds<float>(a)) {
     const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
     std::copy(f.data(), f.data() + image.depth.size(), image.depth.begin());
+    // NaN and 0 are "no return", as a depth image's pixels are read; any
+    // other value must be a range.
+    for (size_t i = 0; i < image.depth.size(); ++i) {
+      const float v = image.depth[i];
+      if (std::isinf(v) || v < 0.0f) {
+        throw std::invalid_argument(fmt::format("{}: pixel (row {}, column {}) is {} m: expected a depth >= 0 (0 or "
+                                                "NaN: no return)",
+                                                what, i / k.width, i % k.width, v));
+      }
+    }
   } else {
     throw std::invalid_argument(
         fmt::format("{}: expected uint16 (units of depth_scale) or float32 (metres), got dtype {}", what, dtype_text(a)));

@@ -196,7 +196,7 @@ void bind_engine(py::module_& m) {
           py::arg("camera") = py::none(), py::arg("frame") = "camera",
           "A human view at time t (s): marks the ROI (the central fov_fraction of the view's frustum) and fuses "
           "the scan. Give points, an N x 3 float32/float64 array in `frame` ('camera' or 'world'), or depth, an "
-          "H x W uint16 (times camera.depth_scale) or float32 (metres) image with its camera (max range = the "
+          "H x W uint16 (times camera.depth_scale) or float32 (metres; 0 or NaN: no return) image with its camera (max range = the "
           "configured human sensor's). Returns a dict of what was fused.")
       .def(
           "add_robot_frame",

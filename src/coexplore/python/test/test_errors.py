@@ -93,6 +93,14 @@ def test_bad_depth(seen):
     with pytest.raises(ValueError) as e:
         seen.add_robot_frame(1.0, pose, depth=np.zeros((cam.height, cam.width), np.uint8), camera=cam)
     one_line(e, "uint16", "float32", "uint8")
+    for bad, text in [(np.inf, "inf m"), (-np.inf, "-inf m"), (-0.5, "-0.5 m")]:
+        metres = np.zeros((cam.height, cam.width), np.float32)
+        metres[3, 7] = bad
+        with pytest.raises(ValueError) as e:
+            seen.add_robot_frame(1.0, pose, depth=metres, camera=cam)
+        one_line(e, "add_robot_frame: depth", "(row 3, column 7)", text)
+    metres = np.full((cam.height, cam.width), np.nan, np.float32)  # NaN (like 0): no return
+    assert seen.add_robot_frame(1.0, pose, depth=metres, camera=cam)["points"] > 0  # max_range: clears free space
     with pytest.raises(ValueError) as e:
         seen.add_robot_frame(1.0, pose, depth=np.zeros((cam.height, cam.width), np.uint16))
     one_line(e, "depth needs its camera")
