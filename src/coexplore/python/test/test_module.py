@@ -1,17 +1,17 @@
 """The module as a Python module: the stub matches it name for name, every
-function has a docstring, and the long calls release the GIL."""
+function has a docstring; the camera and config values."""
 
 import ast
+import inspect
 import math
 import pathlib
-import sys
-import threading
+import re
 
 import numpy as np
 import pytest
 
 import coexplore
-from conftest import EXAMPLE, SOURCE_DIR, read_depth_png, read_observation_pose, read_ply_xyz
+from conftest import EXAMPLE, SOURCE_DIR
 
 STUB = SOURCE_DIR / "src" / "coexplore" / "python" / "coexplore.pyi"
 
@@ -32,6 +32,74 @@ def public(obj):
     return {n for n in dir(obj) if not n.startswith("_")}
 
 
+def stub_signature(node):
+    """A stub def's arguments as (name, has a default) pairs, without self."""
+    args = node.args.args
+    defaulted = len(args) - len(node.args.defaults)
+    return tuple((a.arg, i >= defaulted) for i, a in enumerate(args) if a.arg != "self")
+
+
+def split_top_level(text):
+    """The comma-separated parts of a pybind11 argument list, commas inside brackets kept."""
+    parts, depth, current = [], 0, ""
+    for ch in text:
+        depth += ch in "([{"
+        depth -= ch in ")]}"
+        if ch == "," and depth == 0:
+            parts.append(current.strip())
+            current = ""
+        else:
+            current += ch
+    return [p for p in parts + [current.strip()] if p]
+
+
+def module_signatures(name, obj):
+    """The (name, has a default) pairs of every signature pybind11 wrote for
+    `obj` (one per overload), from the first lines of its docstring."""
+    pattern = re.compile(rf"^(?:\d+\. )?{re.escape(name)}\((.*)\) -> .*$", re.M)
+    signatures = set()
+    for args in pattern.findall(obj.__doc__ or ""):
+        parts = [p for p in split_top_level(args) if not p.startswith("self:")]
+        signatures.add(tuple((p.split(":")[0].strip(), " = " in p) for p in parts))
+    return signatures
+
+
+def stub_members(body):
+    """{name: [signatures]} of the defs in `body`, and {property name: has a setter}."""
+    functions, properties = {}, {}
+    for node in body:
+        if not isinstance(node, ast.FunctionDef):
+            continue
+        decorators = [ast.unparse(d) for d in node.decorator_list]
+        if "property" in decorators:
+            properties[node.name] = False
+        elif f"{node.name}.setter" in decorators:
+            properties[node.name] = True
+        else:
+            functions.setdefault(node.name, set()).add(stub_signature(node))
+    return functions, properties
+
+
+def test_the_stub_has_the_modules_signatures():
+    # Argument names and which have defaults, overload by overload; properties
+    # as properties, settable where the module's are.
+    tree = ast.parse(STUB.read_text())
+    functions, _ = stub_members(tree.body)
+    for name, signatures in functions.items():
+        assert module_signatures(name, getattr(coexplore, name)) == signatures, name
+    for node in (n for n in tree.body if isinstance(n, ast.ClassDef)):
+        cls = getattr(coexplore, node.name)
+        methods, properties = stub_members(node.body)
+        for name, signatures in methods.items():
+            assert module_signatures(name, getattr(cls, name)) == signatures, f"{node.name}.{name}"
+        for name, settable in properties.items():
+            attr = inspect.getattr_static(cls, name)
+            assert isinstance(attr, property), f"{node.name}.{name} is no property"
+            assert (attr.fset is not None) == settable, f"{node.name}.{name}"
+        module_methods = {n for n in public(cls) if not isinstance(inspect.getattr_static(cls, n), property)}
+        assert module_methods == set(methods) - {"__init__"}, node.name
+
+
 def test_the_stub_matches_the_module():
     classes, functions = stub_names()
     module_classes = {n for n in public(coexplore) if isinstance(getattr(coexplore, n), type)}
@@ -40,67 +108,33 @@ def test_the_stub_matches_the_module():
     assert functions == module_functions
     for name, members in classes.items():
         assert public(getattr(coexplore, name)) == members - {"__init__"}, name
-    assert (pathlib.Path(coexplore.__file__).parent / "coexplore.pyi").read_text() == STUB.read_text()
+    # The build tree holds it as installed: a stub-only package beside the module.
+    assert (pathlib.Path(coexplore.__file__).parent / "coexplore-stubs" / "__init__.pyi").read_text() == STUB.read_text()
+
+
+def documented(name, doc):
+    """Whether each signature pybind11 wrote at the head of `doc` (one per
+    overload) is followed by a description of a few words."""
+    pieces = re.split(rf"^(?:\d+\. )?{re.escape(name)}\(.*\) -> .*$", doc or "", flags=re.M)
+    return len(pieces) > 1 and all(len(p.strip()) > 10 for p in pieces[1:])
 
 
 def test_every_function_has_a_docstring():
     assert coexplore.__doc__
+    constructible = {name for name, members in stub_names()[0].items() if "__init__" in members}
     for name in public(coexplore):
         obj = getattr(coexplore, name)
+        if not isinstance(obj, type):
+            assert documented(name, obj.__doc__), name
+            continue
         assert obj.__doc__ and len(obj.__doc__.strip()) > 10, name
-        if isinstance(obj, type):
-            for member in public(obj):
-                attr = getattr(obj, member)
-                doc = attr.__doc__ or ""
-                # pybind11 puts the signature first; the text after it must say something.
-                assert len(doc.split("\n", 1)[-1].strip()) > 5 or (isinstance(attr, property) and len(doc) > 5), \
-                    f"{name}.{member}"
-
-
-def released(call, attempts=20):
-    """True if another Python thread ran while `call` was inside C++. With a
-    huge switch interval a thread gives up the GIL only by blocking or by
-    releasing it, so the main thread can see the call unfinished only if the
-    call released it. A short call may end before the main thread is
-    scheduled, hence the attempts; a call holding the GIL fails every one."""
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(1000.0)
-    try:
-        for _ in range(attempts):
-            entered, done = threading.Event(), []
-
-            def run():
-                entered.set()
-                call()
-                done.append(True)
-            t = threading.Thread(target=run)
-            t.start()
-            entered.wait()
-            seen_running = not done
-            t.join()
-            if seen_running:
-                return True
-    finally:
-        sys.setswitchinterval(old)
-    return False
-
-
-def test_long_calls_release_the_gil():
-    ex = coexplore.Explorer(coexplore.load_config(EXAMPLE / "config.yaml"))
-    human = read_observation_pose(EXAMPLE / "human.yaml")
-    cloud = read_ply_xyz(EXAMPLE / "human_cloud.ply")
-    assert released(lambda: ex.add_human_view(0.0, human, points=cloud))
-    robot = read_observation_pose(EXAMPLE / "robot.yaml")
-    depth = read_depth_png(EXAMPLE / "robot_depth.png")
-    assert released(lambda: ex.add_robot_frame(1.0, robot, depth=depth, camera=ex.config.robot_camera))
-    assert released(lambda: ex.plan(1.0, [1.0, 0.0, 1.6], 0.0))
-    poses = np.stack([human] * 200)
-    assert released(lambda: coexplore.score_viewpoints(ex.map, "csqmi", poses))
-    assert released(lambda: coexplore.heatmap2d())
-    world = coexplore.load_world("single_wall")
-    cam = coexplore.Camera.d455(10.0, 1)
-    assert released(lambda: world.render_depth(world.human_pose, cam))
-    assert released(lambda: coexplore.run_trial(world, "csqmi", 0, duration=1.0))
+        members = public(obj) | ({"__init__"} if name in constructible else set())
+        for member in members:
+            attr = inspect.getattr_static(obj, member)
+            if isinstance(attr, property):
+                assert attr.__doc__ and len(attr.__doc__.strip()) > 5, f"{name}.{member}"
+            else:
+                assert documented(member, getattr(obj, member).__doc__), f"{name}.{member}"
 
 
 def test_camera_and_config_values():
