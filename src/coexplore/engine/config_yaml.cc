@@ -43,7 +43,10 @@ void emit_sensor(YAML::Emitter& e, const SensorConfig& s, const HumanSensorConfi
   e << YAML::EndMap;
   e << YAML::Key << "no_return" << YAML::Value
     << (s.no_return == NoReturnPolicy::kMaxRange ? "max_range" : "ignore");
-  if (human) emit_number(e, "fov_fraction", human->fov_fraction);
+  if (human) {
+    emit_number(e, "fov_fraction", human->fov_fraction);
+    e << YAML::Key << "fov_fraction_of" << YAML::Value << (human->fov_fraction_of_area ? "area" : "sides");
+  }
   e << YAML::EndMap;
 }
 
@@ -71,6 +74,7 @@ std::string explorer_config_yaml(const ExplorerConfig& c) {
   emit_number(e, "max_range", o.max_range);
   e << YAML::Key << "planar_beams" << YAML::Value << o.planar_beams;
   e << YAML::Key << "clamped_cells_certain" << YAML::Value << o.clamped_cells_certain;
+  e << YAML::Key << "oavi_sum" << YAML::Value << (o.oavi_distinct_cells ? "distinct_cells" : "per_ray");
   e << YAML::EndMap;
   e << YAML::Key << "planning" << YAML::Value << YAML::Load(planner_config_to_yaml(c.planner));
   e << YAML::EndMap;

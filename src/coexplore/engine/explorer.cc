@@ -126,7 +126,8 @@ FrameReport Explorer::fuse(const Eigen::Isometry3d& pose, std::span<const Eigen:
 FrameReport Explorer::human_view(double t, const Eigen::Isometry3d& pose, const DepthCamera& camera,
                                  std::span<const Eigen::Vector3f> world) {
   // Built before anything changes, so that a bad view leaves the map as it was.
-  RoiFrustum frustum(camera, pose, camera.max_range(), config_.map.human.fov_fraction, geometry_.is_planar());
+  RoiFrustum frustum(camera, pose, camera.max_range(), config_.map.human.fov_fraction_per_side(),
+                     geometry_.is_planar());
   roi_views_.reserve(roi_views_.size() + 1);
   const int64_t marked = mark_roi(*map_, frustum);
   roi_views_.push_back(std::move(frustum));

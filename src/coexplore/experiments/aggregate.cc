@@ -1,4 +1,5 @@
 #include "coexplore/experiments/aggregate.h"
+#include "coexplore/experiments/trial_metrics.h"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -74,6 +75,17 @@ std::vector<GroupStats> aggregate(const std::vector<TrialData>& trials, const St
         if (t->summary.roi_half_time_s >= 0) halves.push_back(t->summary.roi_half_time_s);
       g.roi_half_time_s = mean_std(halves);
       g.roi_halved = halves.size();
+      std::vector<double> t90;
+      for (const auto* t : mine) {
+        std::vector<double> secs, bits;
+        for (const TimeSeriesRow& r : t->series) {
+          secs.push_back(r.t);
+          bits.push_back(r.roi_entropy);
+        }
+        const double s90 = time_to_reduction_fraction(secs, bits, 0.9);
+        if (s90 >= 0) t90.push_back(s90);
+      }
+      g.roi_t90_s = mean_std(t90);
       g.map_entropy_reduction = collect(
           [](const TrialData& t) { return t.summary.map_entropy_initial - t.summary.map_entropy_final; });
       g.roi_entropy_reduction = collect(
@@ -120,6 +132,7 @@ nlohmann::json to_json(const GroupStats& g) {
           {"roi_entropy_at_s", roi_at},
           {"map_entropy_at_s", map_at},
           {"roi_half_time_s", ms(g.roi_half_time_s)},
+          {"roi_t90_s", ms(g.roi_t90_s)},
           {"roi_halved_trials", g.roi_halved},
           {"map_entropy_reduction_bits", ms(g.map_entropy_reduction)},
           {"roi_entropy_reduction_bits", ms(g.roi_entropy_reduction)},

@@ -33,6 +33,7 @@ struct GroupStats {
   MeanStd roi_entropy_initial, map_entropy_initial;
   MeanStd roi_half_time_s;            ///< over trials that halved it
   size_t roi_halved = 0;              ///< trials that halved their ROI entropy
+  MeanStd roi_t90_s;                  ///< time to 90% of the trial's final ROI reduction, over trials that reduced it
   MeanStd map_entropy_reduction;      ///< initial - final, bits
   MeanStd roi_entropy_reduction;      ///< initial - final, bits
   MeanStd plan_ms;                    ///< of the trials' means

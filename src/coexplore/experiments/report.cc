@@ -1,6 +1,7 @@
 #include "coexplore/experiments/report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 #include <map>
 
@@ -30,6 +31,33 @@ std::string rules_section(double duration_s) {
   return md;
 }
 
+// Claim 5 is worded two ways in the paper: "56% lower" final map entropy
+// (section IV-A) and "56% more" reduction (figure caption). Both, per
+// environment that ran OAVI and ROI-CSQMI, from the mean curves' last second.
+std::string claim5_readings(const StudyPlan& plan, const std::vector<GroupStats>& groups) {
+  auto find = [&](const std::string& env, const char* objective) -> const GroupStats* {
+    for (const auto& g : groups)
+      if (g.env == env && g.objective == objective && !g.map_mean.empty()) return &g;
+    return nullptr;
+  };
+  std::string rows;
+  for (const auto& env : plan.environments) {
+    const GroupStats* oavi = find(env, "oavi");
+    const GroupStats* roi = find(env, "roi_csqmi");
+    if (!oavi || !roi) continue;
+    const double h_oavi = oavi->map_mean.back(), h_roi = roi->map_mean.back();
+    const double r_oavi = oavi->map_mean.front() - h_oavi, r_roi = roi->map_mean.front() - h_roi;
+    rows += fmt::format("| {} | {:+.0f}% | {:.1f}% |\n", env, r_roi > 0 ? 100.0 * (r_oavi / r_roi - 1.0) : NAN,
+                        h_roi > 0 ? 100.0 * (1.0 - h_oavi / h_roi) : NAN);
+  }
+  if (rows.empty()) return "";
+  return "\n### Claim 5 read two ways\n\nThe paper states claim 5 as a 56% lower final map entropy (section IV-A) "
+         "and as 56% more map entropy reduction (the figure's caption); its hardware data favour the reduction "
+         "reading (+88% more reduction, 18% lower final entropy). oavi_map_56 judges the reduction.\n\n"
+         "| environment | OAVI's reduction over ROI-CSQMI's | OAVI's final map entropy below ROI-CSQMI's |\n"
+         "|---|---|---|\n" + rows;
+}
+
 }  // namespace
 
 void write_report(const std::filesystem::path& dir, const StudyPlan& plan, const std::vector<GroupStats>& groups,
@@ -43,6 +71,7 @@ void write_report(const std::filesystem::path& dir, const StudyPlan& plan, const
   for (const auto& c : claims) {
     md += fmt::format("| {} | {} | {} | **{}** | {} |\n", c.claim, c.paper, c.ours, to_string(c.verdict), c.id);
   }
+  md += claim5_readings(plan, groups);
   md += rules_section(plan.duration_s);
   md += "\n## Per environment\n\nEntropies in bits, mean ± std over seeds.\n\n";
   for (const auto& env : plan.environments) {
@@ -53,7 +82,7 @@ void write_report(const std::filesystem::path& dir, const StudyPlan& plan, const
       if (s <= plan.duration_s + 1e-9) secs.push_back(s);
     for (int s : secs) md += fmt::format(" ROI H({}) |", s);
     for (int s : secs) md += fmt::format(" map H({}) |", s);
-    md += " t½ ROI (s) | map ΔH | in-ROI | collisions |\n|---|---|---|";
+    md += " t90 ROI (s) | map ΔH | in-ROI | collisions |\n|---|---|---|";
     for (size_t i = 0; i < 2 * secs.size(); ++i) md += "---|";
     md += "---|---|---|---|\n";
     for (const auto& g : groups) {
@@ -68,7 +97,7 @@ void write_report(const std::filesystem::path& dir, const StudyPlan& plan, const
         md += it == g.map_entropy_at.end() ? " |" : fmt::format(" {:.0f} ± {:.0f} |", it->second.mean, it->second.std);
       }
       md += fmt::format(" {} | {:.0f} ± {:.0f} | {:.2f} | {} |\n",
-                        g.roi_halved ? fmt::format("{:.0f} ({}/{})", g.roi_half_time_s.mean, g.roi_halved, g.trials) : "never",
+                        g.roi_t90_s.n ? fmt::format("{:.0f} ({}/{})", g.roi_t90_s.mean, g.roi_t90_s.n, g.trials) : "never",
                         g.map_entropy_reduction.mean, g.map_entropy_reduction.std, g.time_in_roi_fraction.mean,
                         g.collisions);
     }

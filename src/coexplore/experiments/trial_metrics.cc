@@ -1,5 +1,9 @@
 #include "coexplore/experiments/trial_metrics.h"
 
+#include <fmt/format.h>
+
+#include <stdexcept>
+
 namespace coexplore {
 
 void RoiDwell::add_second(bool inside, bool first) {
@@ -29,6 +33,20 @@ void EarlyOccludedDistance::add_second(const OccupancyGrid& map) {
       ++n_;
     }
   }
+}
+
+double time_to_reduction_fraction(const std::vector<double>& t, const std::vector<double>& bits,
+                                  double fraction) {
+  if (t.size() != bits.size())
+    throw std::invalid_argument(fmt::format("time_to_reduction_fraction: {} times for {} values", t.size(), bits.size()));
+  if (!(fraction > 0.0 && fraction <= 1.0))
+    throw std::invalid_argument(fmt::format("time_to_reduction_fraction: fraction must be in (0, 1], got {}", fraction));
+  if (bits.empty() || !(bits.front() - bits.back() > 0.0)) return -1.0;
+  const double target = fraction * (bits.front() - bits.back());
+  for (size_t i = 0; i < bits.size(); ++i) {
+    if (bits.front() - bits[i] >= target) return t[i];
+  }
+  return t.back();
 }
 
 }  // namespace coexplore

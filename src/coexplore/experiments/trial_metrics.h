@@ -37,6 +37,14 @@ class RoiHalfTime {
   double initial_, t_ = -1.0;
 };
 
+/// The first time t[i] at which the entropy bits[0] - bits[i] removed so far
+/// reaches `fraction` of what is removed by the end (bits[0] - bits.back()),
+/// e.g. 0.9 for "90% of the final ROI reduction"; -1 when nothing is removed by
+/// the end. With clamped log-odds an entropy never reaches half its start in
+/// some rooms, so a fraction of the trial's own reduction is what stays meaningful.
+double time_to_reduction_fraction(const std::vector<double>& t, const std::vector<double>& bits,
+                                  double fraction);
+
 /// Which part of the hidden ROI the robot explores first: the mean distance
 /// from the human of the first `count` occluded ROI cells (ROI cells still
 /// unknown after the human's view) that become observed, in index order within

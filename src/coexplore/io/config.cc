@@ -117,10 +117,16 @@ SensorConfig parse_sensor_section(const ConfigSection& s, const SensorConfig& de
   return out;
 }
 
+double HumanSensorConfig::fov_fraction_per_side() const {
+  return fov_fraction_of_area ? std::sqrt(fov_fraction) : fov_fraction;
+}
+
 HumanSensorConfig parse_human_section(const ConfigSection& s, const HumanSensorConfig& defaults) {
   HumanSensorConfig h;
-  static_cast<SensorConfig&>(h) = parse_sensor_section(s, defaults, {"fov_fraction"});
+  static_cast<SensorConfig&>(h) = parse_sensor_section(s, defaults, {"fov_fraction", "fov_fraction_of"});
   h.fov_fraction = s.get("fov_fraction", defaults.fov_fraction);
+  h.fov_fraction_of_area =
+      s.choice("fov_fraction_of", defaults.fov_fraction_of_area, {{"sides", false}, {"area", true}});
   if (!(h.fov_fraction > 0.0 && h.fov_fraction <= 1.0)) {
     s.fail("fov_fraction", fmt::format("must be in (0, 1], got {}", h.fov_fraction));
   }

@@ -51,7 +51,13 @@ struct SensorConfig {
 /// The human's head-mounted camera, plus the share of its view marking the ROI.
 struct HumanSensorConfig : SensorConfig {
   double fov_fraction = 0.4;
+  /// Whether fov_fraction is a share of the image's area (true: the central
+  /// sqrt(p) of the width and of the height) or of each side (false, the
+  /// default; p = 0.4 keeps 16% of the area). The paper says only "FoV percentage".
+  bool fov_fraction_of_area = false;
   HumanSensorConfig() { camera = DepthCamera::D455(10.0, 4); }
+  /// The central fraction of the width (and of the height) that marks the ROI.
+  double fov_fraction_per_side() const;
 };
 
 struct MapConfig {
@@ -76,7 +82,8 @@ GridConfig parse_grid_section(const ConfigSection& section);
 /// `extra_keys` are keys the caller reads itself from the same section.
 SensorConfig parse_sensor_section(const ConfigSection& section, const SensorConfig& defaults,
                                   std::initializer_list<std::string_view> extra_keys = {});
-/// The human section: a sensor section plus fov_fraction in (0, 1].
+/// The human section: a sensor section plus fov_fraction in (0, 1] and
+/// fov_fraction_of (sides or area).
 HumanSensorConfig parse_human_section(const ConfigSection& section, const HumanSensorConfig& defaults);
 /// An `occupancy` sub-section over `defaults`; validated.
 OccupancyModel parse_occupancy_section(const ConfigSection& section, const OccupancyModel& defaults);

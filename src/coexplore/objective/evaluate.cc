@@ -50,12 +50,57 @@ struct LogOddsMemo {
   }
 };
 
+// OAVI over the distinct cells of one viewpoint (ObjectiveParams::oavi_distinct_cells):
+// each touched cell's terms once, with the largest I_UA any ray gives it, summed
+// in the order the cells were first reached (deterministic, rays in pattern order).
+struct DistinctCells {
+  struct Terms {
+    double ua, roi, proximity;
+  };
+  std::vector<uint32_t> stamp;  // per map cell: the viewpoint that last touched it
+  std::vector<uint32_t> slot;   // per map cell: its place in `terms`
+  std::vector<int64_t> cells;
+  std::vector<Terms> terms;
+  uint32_t epoch = 0;
+  void begin(size_t num_cells) {
+    if (stamp.size() != num_cells || ++epoch == 0) {
+      stamp.assign(num_cells, 0);
+      slot.resize(num_cells);
+      epoch = 1;
+    }
+    cells.clear();
+    terms.clear();
+  }
+  void add(int64_t idx, double ua, double iroi, double ipa) {
+    if (stamp[idx] != epoch) {
+      stamp[idx] = epoch;
+      slot[idx] = static_cast<uint32_t>(terms.size());
+      cells.push_back(idx);
+      terms.push_back({ua, iroi, ipa});
+    } else {
+      Terms& t = terms[slot[idx]];
+      t.ua = std::max(t.ua, ua);
+    }
+  }
+  OaviTerms sum() const {
+    OaviTerms out;
+    for (const Terms& t : terms) {
+      out.uncertainty += t.ua;
+      out.roi += t.roi;
+      out.proximity += t.proximity;
+      out.oavi += t.ua * t.roi * t.proximity;
+    }
+    return out;
+  }
+};
+
 // Per-thread work arrays, grown once and reused: scoring allocates nothing per ray.
 struct Scratch {
   std::vector<int64_t> index;  // four rays' cells, lane-interleaved (RayCaster::cast4)
   std::vector<double> mu;
   CsqmiScratch csqmi, roi_csqmi;
   LogOddsMemo memo;
+  DistinctCells distinct;
 };
 
 Scratch& thread_scratch() {
@@ -111,6 +156,8 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     s.mu.resize(4 * cap);
   }
   const RayCaster caster(g, origin);
+  const bool distinct = mask.oavi && params.oavi_distinct_cells;
+  if (distinct) s.distinct.begin(static_cast<size_t>(g.num_cells()));
   ViewpointEvaluation ev;
   // One ray's cells into every selected objective, rays in pattern order:
   // cell i of the ray is index[4 i], mu[4 i] (cast4's lanes).
@@ -153,6 +200,10 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
         pv *= 1.0 - o;
         const double iroi = oavi_roi_weight(roi, params.alpha_roi);
         const double ipa = oavi_proximity_weight(observed, double(dist[idx]), range, params.alpha_pa);
+        if (distinct) {
+          s.distinct.add(idx, ua, iroi, ipa);
+          continue;
+        }
         t.uncertainty += ua;
         t.roi += iroi;
         t.proximity += ipa;
@@ -176,7 +227,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
       }
       ev.roi_csqmi += beam_value;
     }
-    if (mask.oavi) ev.oavi += t;
+    if (mask.oavi && !distinct) ev.oavi += t;
   };
   // Rays cast four at a time (RayCaster::cast4), then scored one after the other.
   const auto& dirs = rays.directions;
@@ -190,6 +241,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
     caster.cast4(d, range, s.index.data(), s.mu.data(), count);
     for (size_t r = 0; r < group; ++r) add_ray(s.index.data() + r, s.mu.data() + r, count[r]);
   }
+  if (distinct) ev.oavi = s.distinct.sum();
   return ev;
 }
 

@@ -53,7 +53,8 @@ void check_objective_name(std::string_view name) {
 
 ObjectiveParams parse_objective_params(const ConfigSection& s, ObjectiveParams p) {
   s.check_keys({"alpha_roi", "alpha_pa", "range_sigma", "csqmi_band_sigmas", "ray_spacing", "max_range",
-                "planar_beams", "clamped_cells_certain"});
+                "planar_beams", "clamped_cells_certain",
+                "oavi_sum"});
   p.alpha_roi = s.get("alpha_roi", p.alpha_roi);
   p.alpha_pa = s.get("alpha_pa", p.alpha_pa);
   p.range_sigma = s.get("range_sigma", p.range_sigma);
@@ -62,6 +63,8 @@ ObjectiveParams parse_objective_params(const ConfigSection& s, ObjectiveParams p
   p.max_range = s.get("max_range", p.max_range);
   p.planar_beams = s.get("planar_beams", p.planar_beams);
   p.clamped_cells_certain = s.get("clamped_cells_certain", p.clamped_cells_certain);
+  p.oavi_distinct_cells =
+      s.choice("oavi_sum", p.oavi_distinct_cells, {{"per_ray", false}, {"distinct_cells", true}});
   s.checked([&] { p.validate(); });
   return p;
 }

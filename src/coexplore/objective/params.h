@@ -50,6 +50,12 @@ struct ObjectiveParams {
   /// their clamped probability as the plain formulas do (false).
   bool clamped_cells_certain = true;
 
+  /// What OAVI's sum runs over (eq. 6, "the raycasted cells"): every cell of
+  /// every ray (false, the default: a cell at range r is counted about as often
+  /// as rays cross it), or each distinct cell the viewpoint's rays touch once,
+  /// with the largest visibility P_V any ray gives it (true; an ablation).
+  bool oavi_distinct_cells = false;
+
   /// Throws std::invalid_argument naming the bad value: a negative alpha,
   /// a non-positive sigma or band, a negative spacing or beam count, a
   /// non-positive max range, or any non-finite value other than an infinite band.
@@ -69,8 +75,8 @@ void check_objective_name(std::string_view name);
 
 /// Reads an objective section (a YAML map) over `defaults`. Keys: alpha_roi,
 /// alpha_pa, range_sigma, csqmi_band_sigmas (.inf = exact), ray_spacing,
-/// max_range, planar_beams, clamped_cells_certain
-/// (a bool). An unknown key, a non-map section or a value of the
+/// max_range, planar_beams, clamped_cells_certain and oavi_sum (per_ray or
+/// distinct_cells). An unknown key, a non-map section or a value of the
 /// wrong type throws std::invalid_argument naming it; the result is validated.
 /// An absent section returns the (validated) defaults.
 ObjectiveParams parse_objective_params(const ConfigSection& section, ObjectiveParams defaults = {});

@@ -106,6 +106,10 @@ PlanResult Planner::plan(const OccupancyGrid& map, const RobotState& state,
   if (best >= 0 && best_score > config_.min_informative_score) {
     out.chosen = best;
     out.outcome = PlanOutcome::kBest;
+  } else if (best >= 0 && config_.when_uninformative == UninformativePolicy::kArgmax) {
+    // The paper's plain argmax: the scores still rank the primitives, however small.
+    out.chosen = best;
+    out.outcome = PlanOutcome::kUninformative;
   } else if (best >= 0 && config_.when_uninformative != UninformativePolicy::kTurn) {
     const std::optional<Eigen::Vector3d> roi =
         config_.when_uninformative == UninformativePolicy::kTowardRoi ? map.roi_centroid() : std::nullopt;

@@ -19,6 +19,7 @@ enum class UninformativePolicy {
   kStraight,  ///< fly the feasible forward primitive closest to straight and level
   kTurn,      ///< turn in place, as when nothing forward is feasible
   kTowardRoi, ///< fly the feasible forward primitive ending closest to the ROI's centroid
+  kArgmax,    ///< fly the best-scoring feasible forward primitive anyway (ties: lowest index)
 };
 
 /// Everything the planner is configured with.

@@ -15,7 +15,8 @@ PlannerConfig planner_config_from_yaml(const ConfigSection& s, std::string_view 
   c.when_uninformative = s.choice("when_uninformative", c.when_uninformative,
                                   {{"straight", UninformativePolicy::kStraight},
                                    {"turn", UninformativePolicy::kTurn},
-                                   {"toward_roi", UninformativePolicy::kTowardRoi}});
+                                   {"toward_roi", UninformativePolicy::kTowardRoi},
+                                   {"argmax", UninformativePolicy::kArgmax}});
 
   const ConfigSection p = s.child("primitives");
   p.check_keys({"v_max", "yaw_rates", "vertical_speeds", "duration", "blend_time", "sample_step", "turn_yaw_rate"});
@@ -58,6 +59,7 @@ std::string planner_config_to_yaml(const PlannerConfig& c) {
   e << YAML::Key << "when_uninformative" << YAML::Value
     << (c.when_uninformative == UninformativePolicy::kStraight ? "straight"
         : c.when_uninformative == UninformativePolicy::kTurn   ? "turn"
+        : c.when_uninformative == UninformativePolicy::kArgmax ? "argmax"
                                                                 : "toward_roi");
   e << YAML::Key << "primitives" << YAML::Value << YAML::BeginMap;
   const PrimitiveLibraryConfig& l = c.primitives;

@@ -1,6 +1,7 @@
 // The claim rules: their thresholds, each verdict and each threshold's
 // boundary on made-up group statistics, and the claims of the committed
 // studies (docs/results) judged again from their aggregates.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -210,6 +211,30 @@ void expect_committed_claims(const std::string& name) {
   const auto rules = testing::markdown_table(report, "| rule |");
   ASSERT_EQ(rules.size(), claim_rules().size());
   for (size_t i = 0; i < rules.size(); ++i) EXPECT_EQ(rules[i][0], claim_rules()[i].id);
+}
+
+// Claim 5 both ways, per environment, from the committed study's mean curves.
+TEST(Report, PrintsClaimFiveAsMoreReductionAndAsLowerFinalEntropy) {
+  const fs::path dir = fs::path(COEXPLORE_SOURCE_DIR) / "docs/results/paper_sim";
+  const testing::CommittedStudy s = testing::read_committed_study(dir);
+  const testing::TempDir out;
+  write_report(out.path(), s.plan, s.groups, check_claims(s.groups, s.plan.duration_s), s.trials, "");
+  const auto rows = testing::markdown_table(testing::read_text(out / "report.md"), "| environment |");
+  ASSERT_EQ(rows.size(), s.plan.environments.size());
+  auto curve = [&](const std::string& env, const std::string& objective) {
+    for (const GroupStats& g : s.groups)
+      if (g.env == env && g.objective == objective) return g.map_mean;
+    ADD_FAILURE() << env << " " << objective;
+    return std::vector<double>{};
+  };
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const std::string& env = s.plan.environments[i];
+    ASSERT_EQ(rows[i].size(), 3u);
+    EXPECT_EQ(rows[i][0], env);
+    const std::vector<double> o = curve(env, "oavi"), r = curve(env, "roi_csqmi");
+    EXPECT_EQ(rows[i][1], fmt::format("{:+.0f}%", 100.0 * ((o.front() - o.back()) / (r.front() - r.back()) - 1.0)));
+    EXPECT_EQ(rows[i][2], fmt::format("{:.1f}%", 100.0 * (1.0 - o.back() / r.back())));
+  }
 }
 
 TEST(ClaimRules, CommittedSimulationStudyKeepsItsVerdicts) { expect_committed_claims("paper_sim"); }

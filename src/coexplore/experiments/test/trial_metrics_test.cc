@@ -37,6 +37,23 @@ TEST(RoiHalfTime, FirstSecondAtOrBelowHalf) {
   EXPECT_EQ(h.seconds(), 2.0);
 }
 
+TEST(TimeToReductionFraction, FirstTimeAtOrBeyondTheFractionOfTheFinalReduction) {
+  const std::vector<double> t = {0, 1, 2, 3, 4};
+  // Removes 10 bits by the end: 90% is 9 bits, first reached at t = 3.
+  EXPECT_EQ(time_to_reduction_fraction(t, {100, 95, 92, 91, 90}, 0.9), 3.0);
+  EXPECT_EQ(time_to_reduction_fraction(t, {100, 95, 92, 91, 90}, 0.5), 1.0);
+  EXPECT_EQ(time_to_reduction_fraction(t, {100, 95, 92, 91, 90}, 1.0), 4.0);
+  // A rise and fall: the first crossing counts, not the last.
+  EXPECT_EQ(time_to_reduction_fraction(t, {100, 80, 95, 91, 90}, 0.9), 1.0);
+  // Nothing removed, or entropy that grew: no time.
+  EXPECT_EQ(time_to_reduction_fraction(t, {100, 100, 100, 100, 100}, 0.9), -1.0);
+  EXPECT_EQ(time_to_reduction_fraction(t, {100, 101, 102, 103, 104}, 0.9), -1.0);
+  EXPECT_EQ(time_to_reduction_fraction({}, {}, 0.9), -1.0);
+  EXPECT_THROW(time_to_reduction_fraction(t, {1, 2}, 0.9), std::invalid_argument);
+  EXPECT_THROW(time_to_reduction_fraction(t, {100, 95, 92, 91, 90}, 0.0), std::invalid_argument);
+  EXPECT_THROW(time_to_reduction_fraction(t, {100, 95, 92, 91, 90}, 1.5), std::invalid_argument);
+}
+
 TEST(EarlyOccludedDistance, MeanOverTheFirstObservedOccludedCells) {
   // A 10 x 1 x 1 row of 1 m cells; the human at x = 0. ROI cells 2..9, the
   // human saw 2 and 3, so 4..9 are occluded.

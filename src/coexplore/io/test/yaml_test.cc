@@ -94,7 +94,28 @@ TEST(Config, TableIDefaults) {
   EXPECT_EQ(c.human.camera.max_range(), 10.0);
   EXPECT_EQ(c.human.camera.downsample(), 4);
   EXPECT_EQ(c.human.fov_fraction, 0.4);
+  EXPECT_FALSE(c.human.fov_fraction_of_area);
+  EXPECT_EQ(c.human.fov_fraction_per_side(), 0.4);
   EXPECT_EQ(c.human.camera.intrinsics().height, 480);
+}
+
+// "FoV percentage" as a share of the area: the central sqrt(p) of each side.
+TEST(Config, FovFractionOfTheArea) {
+  TempDir dir;
+  write_text(dir / "c.yaml", "grid: {min: [0, 0, 0], max: [1, 1, 1]}
+human: {fov_fraction: 0.25, fov_fraction_of: area}
+");
+  const MapConfig c = load_map_config(dir / "c.yaml");
+  EXPECT_TRUE(c.human.fov_fraction_of_area);
+  EXPECT_EQ(c.human.fov_fraction_per_side(), 0.5);
+  write_text(dir / "c.yaml", "grid: {min: [0, 0, 0], max: [1, 1, 1]}
+human: {fov_fraction_of: sides}
+");
+  EXPECT_EQ(load_map_config(dir / "c.yaml").human.fov_fraction_per_side(), 0.4);
+  expect_config_error((dir / "c.yaml").string(), "grid: {min: [0, 0, 0], max: [1, 1, 1]}
+human: {fov_fraction_of: volume}
+",
+                      "human.fov_fraction_of: expected sides or area, got 'volume'");
 }
 
 // Writes `text` as the map config `c` and expects loading it to fail with `needle`.

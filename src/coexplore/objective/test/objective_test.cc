@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "coexplore/map/ray_caster.h"
@@ -365,6 +366,58 @@ TEST(Evaluate, MatchesTheSingleObjectives) {
   EXPECT_NEAR(ev.oavi.roi, oavi.roi, 1e-9 * oavi.roi);
   EXPECT_NEAR(ev.oavi.proximity, oavi.proximity, 1e-9 * oavi.proximity);
   EXPECT_GT(oavi.uncertainty, 0.0);
+}
+
+// oavi_sum: distinct_cells against its definition: every cell the viewpoint's
+// rays touch once, with the largest H * P_V any ray gives it, its I_ROI and I_PA.
+TEST(Evaluate, OaviOverDistinctCellsCountsEachCellOnceWithItsMostVisibleRay) {
+  const GridGeometry g = small_geometry();
+  OccupancyGrid m(g);
+  for (int64_t i = 0; i < m.num_cells(); i += 3) m.set_roi(i, true);
+  for (int64_t i = 0; i < m.num_cells(); i += 5) m.set_log_odds(i, -0.4f);
+  for (int64_t i = 0; i < m.num_cells(); i += 11) m.set_log_odds(i, 0.85f);
+  ObjectiveParams p;
+  p.oavi_distinct_cells = true;
+  const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(5, 15, 5)), 0.2);
+  const RayPattern rays = viewpoint_ray_pattern(p, DepthCamera::D455(5.0, 2), g);
+  const ViewpointEvaluation ev = evaluate_viewpoint(m, pose, rays, p);
+  const ClampRule rule = ClampRule::from(p, m.model());
+  std::map<int64_t, double> best_ua;
+  std::map<int64_t, std::pair<double, double>> weights;
+  for (const Eigen::Vector3d& d : rays.directions) {
+    std::vector<RayCell> cells;
+    testing::cast_ray(g, pose.translation(), pose.linear() * d, p.max_range, cells);
+    double pv = 1.0;
+    for (const RayCell& c : cells) {
+      const bool seen = m.observed(c.index);
+      const CellOccupancy occ = seen ? cell_occupancy(m.log_odds(c.index), rule) : CellOccupancy{0.5, 1.0};
+      const double ua = occ.entropy * pv;
+      pv *= 1.0 - occ.o;
+      best_ua[c.index] = std::max(best_ua[c.index], ua);
+      weights[c.index] = {oavi_roi_weight(m.roi(c.index), p.alpha_roi),
+                          oavi_proximity_weight(seen, double(m.distance_data()[c.index]), p.max_range, p.alpha_pa)};
+    }
+  }
+  OaviTerms want;
+  for (const auto& [cell, ua] : best_ua) {
+    want.uncertainty += ua;
+    want.roi += weights[cell].first;
+    want.proximity += weights[cell].second;
+    want.oavi += ua * weights[cell].first * weights[cell].second;
+  }
+  EXPECT_NEAR(ev.oavi.oavi, want.oavi, 1e-9 * want.oavi);
+  EXPECT_NEAR(ev.oavi.uncertainty, want.uncertainty, 1e-9 * want.uncertainty);
+  EXPECT_NEAR(ev.oavi.roi, want.roi, 1e-9 * want.roi);
+  EXPECT_NEAR(ev.oavi.proximity, want.proximity, 1e-9 * want.proximity);
+  // Rays overlap near the origin, so the per-ray sum counts more.
+  p.oavi_distinct_cells = false;
+  const ViewpointEvaluation per_ray = evaluate_viewpoint(m, pose, rays, p);
+  EXPECT_GT(per_ray.oavi.roi, 1.5 * ev.oavi.roi);
+  // CSQMI does not change, and a second call gives the same bits (the marks are reset).
+  p.oavi_distinct_cells = true;
+  EXPECT_EQ(evaluate_viewpoint(m, pose, rays, p).oavi.oavi, ev.oavi.oavi);
+  EXPECT_EQ(evaluate_viewpoint(m, pose, rays, p, {true, false, true}).csqmi,
+            evaluate_viewpoint(m, pose, rays, p, {true, false, false}).csqmi);
 }
 
 }  // namespace

@@ -153,6 +153,36 @@ TEST_F(PlannerTest, ZeroScoresEverywhereHeadForTheRoi) {
   }
 }
 
+// argmax, the paper read literally: the scores rank the primitives however
+// small they are (ties to the lowest index), with min_informative_score only
+// labelling the outcome.
+TEST_F(PlannerTest, ArgmaxPolicyFliesTheBestScoreEvenBelowTheThreshold) {
+  cfg.when_uninformative = UninformativePolicy::kArgmax;
+  cfg.min_informative_score = 1.0;
+  const Planner planner(geo, cfg);
+  const RobotState s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
+  const FunctionObjective tiny_up([](const Eigen::Isometry3d& p) { return 1e-6 * p.translation().z(); });
+  const PlanResult r = planner.plan(g, s, tiny_up);
+  ASSERT_EQ(r.outcome, PlanOutcome::kUninformative);
+  ASSERT_EQ(r.candidates[r.chosen].primitive.kind(), PrimitiveKind::kForward);
+  for (int i = 0; i < r.num_forward; ++i) {
+    if (r.candidates[i].feasible()) {
+      EXPECT_LE(r.candidates[i].score, r.candidates[r.chosen].score) << i;
+    }
+  }
+  EXPECT_GT(r.chosen_primitive().command().v_z, 0.0);
+  // All zero: the first feasible forward primitive (ties go to the lowest index).
+  const PlanResult z = planner.plan(g, s, zero);
+  ASSERT_EQ(z.outcome, PlanOutcome::kUninformative);
+  int first = -1;
+  for (int i = 0; i < z.num_forward && first < 0; ++i)
+    if (z.candidates[i].feasible()) first = i;
+  EXPECT_EQ(z.chosen, first);
+  // Above the threshold it is the plain best.
+  cfg.min_informative_score = 0.0;
+  EXPECT_EQ(Planner(geo, cfg).plan(g, s, tiny_up).outcome, PlanOutcome::kBest);
+}
+
 TEST_F(PlannerTest, ZeroScoresEverywhereTurnInPlaceUnderTurnPolicy) {
   cfg.when_uninformative = UninformativePolicy::kTurn;
   const Planner planner(geo, cfg);

@@ -81,13 +81,21 @@ TEST(PlanningYaml, RoundTrip) {
   EXPECT_EQ(d.collision.unknown, c.collision.unknown);
   EXPECT_EQ(d.planning_rate_hz, c.planning_rate_hz);
   EXPECT_EQ(d.when_uninformative, c.when_uninformative);
+  // Every policy survives the round trip.
+  for (UninformativePolicy p : {UninformativePolicy::kStraight, UninformativePolicy::kTurn,
+                                UninformativePolicy::kTowardRoi, UninformativePolicy::kArgmax}) {
+    c.when_uninformative = p;
+    EXPECT_EQ(planner_config_from_yaml(ConfigSection::from_string(planner_config_to_yaml(c), "planning"))
+                  .when_uninformative,
+              p);
+  }
 }
 
 TEST(PlanningYaml, StrictKeysAndValues) {
   expect_error_mentioning("planning: {planing_rate_hz: 1}",
                           "1: planning.planing_rate_hz: unknown key (allowed: preset, planning_rate_hz, ");
   expect_error_mentioning("planning:\n  when_uninformative: wander",
-                          "2: planning.when_uninformative: expected straight, turn or toward_roi, got 'wander'");
+                          "2: planning.when_uninformative: expected straight, turn, toward_roi or argmax, got 'wander'");
   expect_error_mentioning("planning: {primitives: {vmax: 1}}", "1: planning.primitives.vmax: unknown key");
   expect_error_mentioning("planning: {collision: {radius: 1}}", "1: planning.collision.radius: unknown key");
   expect_error_mentioning("planning:\n  primitives:\n    v_max: fast",

@@ -1,0 +1,30 @@
+# The ablation of issue 16: the choices the paper leaves open that can move
+# claims 1 and 5, each a variant of the paper study (configs/paper_sim.yaml)
+# with fewer seeds. A variant is a set of keys laid over that config (maps are
+# merged, anything else replaced). python/ablation.py writes each variant's
+# config and runs its study; python/ablation_summary.py tabulates them.
+base: ../paper_sim.yaml
+seeds: 10
+variants:
+  baseline: {}
+  # planning.when_uninformative: what to fly when no forward primitive scores
+  # above min_informative_score (ours: toward_roi; the paper: a plain argmax).
+  fallback_argmax: {planning: {when_uninformative: argmax}}
+  fallback_straight: {planning: {when_uninformative: straight}}
+  fallback_turn: {planning: {when_uninformative: turn}}
+  min_informative_1e-3: {planning: {min_informative_score: 0.001}}
+  # Clamped cells keep their entropy in the objectives (Eq. 3 read literally).
+  clamped_uncertain: {objective: {clamped_cells_certain: false}}
+  # The occupancy model's floor: a lower free clamp lets a fully seen cell fall
+  # to H(0.07) = 0.37 bits (the paper's hardware curves end at 0.35-0.42 of
+  # their start; ours at 0.52); with p_miss 0.3 it gets there in fewer scans.
+  model_pmin_0.07: {robot: {occupancy: {p_min: 0.07}}}
+  model_pmin_0.07_pmiss_0.3:
+    robot: {occupancy: {p_min: 0.07, p_miss: 0.3}}
+    human: {occupancy: {p_miss: 0.3}}
+  # OAVI's sum over each distinct cell the viewpoint's rays touch, once.
+  oavi_distinct_cells: {objective: {oavi_sum: distinct_cells}}
+  # Table I's 2x robot downsampling alone (ours adds every 4th ray on top).
+  robot_rays_table1: {trial: {robot_extra_downsample: 1}}
+  # The FoV percentage as a share of the image's area, not of each side.
+  fov_of_area: {human: {fov_fraction_of: area}}
