@@ -99,29 +99,23 @@ TEST(Config, TableIDefaults) {
   EXPECT_EQ(c.human.camera.intrinsics().height, 480);
 }
 
-// "FoV percentage" as a share of the area: the central sqrt(p) of each side.
-TEST(Config, FovFractionOfTheArea) {
-  TempDir dir;
-  write_text(dir / "c.yaml", "grid: {min: [0, 0, 0], max: [1, 1, 1]}
-human: {fov_fraction: 0.25, fov_fraction_of: area}
-");
-  const MapConfig c = load_map_config(dir / "c.yaml");
-  EXPECT_TRUE(c.human.fov_fraction_of_area);
-  EXPECT_EQ(c.human.fov_fraction_per_side(), 0.5);
-  write_text(dir / "c.yaml", "grid: {min: [0, 0, 0], max: [1, 1, 1]}
-human: {fov_fraction_of: sides}
-");
-  EXPECT_EQ(load_map_config(dir / "c.yaml").human.fov_fraction_per_side(), 0.4);
-  expect_config_error((dir / "c.yaml").string(), "grid: {min: [0, 0, 0], max: [1, 1, 1]}
-human: {fov_fraction_of: volume}
-",
-                      "human.fov_fraction_of: expected sides or area, got 'volume'");
-}
-
 // Writes `text` as the map config `c` and expects loading it to fail with `needle`.
 void expect_config_error(const std::string& c, const std::string& text, const std::string& needle) {
   write_text(c, text);
   expect_error<std::invalid_argument>([&] { load_map_config(c); }, needle);
+}
+
+// "FoV percentage" as a share of the area: the central sqrt(p) of each side.
+TEST(Config, FovFractionOfTheArea) {
+  TempDir dir;
+  write_text(dir / "c.yaml", "grid: {min: [0, 0, 0], max: [1, 1, 1]}\nhuman: {fov_fraction: 0.25, fov_fraction_of: area}\n");
+  const MapConfig c = load_map_config(dir / "c.yaml");
+  EXPECT_TRUE(c.human.fov_fraction_of_area);
+  EXPECT_EQ(c.human.fov_fraction_per_side(), 0.5);
+  write_text(dir / "c.yaml", "grid: {min: [0, 0, 0], max: [1, 1, 1]}\nhuman: {fov_fraction_of: sides}\n");
+  EXPECT_EQ(load_map_config(dir / "c.yaml").human.fov_fraction_per_side(), 0.4);
+  expect_config_error((dir / "c.yaml").string(), "grid: {min: [0, 0, 0], max: [1, 1, 1]}\nhuman: {fov_fraction_of: volume}\n",
+                      "human.fov_fraction_of: expected sides or area, got 'volume'");
 }
 
 TEST(Config, StrictKeysAndBadValues) {
