@@ -10,6 +10,7 @@
 #include "coexplore/base/parse_util.h"
 #include "coexplore/experiments/study_runner.h"
 #include "coexplore/planning/planning_yaml.h"
+#include "coexplore/sim/human_path.h"
 #include "coexplore/sim/world.h"
 
 namespace coexplore {
@@ -57,6 +58,21 @@ std::map<std::string, HumanWalk> parse_human_path_section(const ConfigSection& s
     if (!walks.count(env)) points.fail(fmt::format("no walk for environment '{}' (give [] to keep it still)", env));
   }
   return walks;
+}
+
+// Every walk inside its world's box, checked here so that the error names
+// the file and the key (the worlds are loaded only when there is a walk).
+void check_walks_inside(const ConfigSection& s, const StudyConfig& c) {
+  const ConfigSection points = s.child("waypoints");
+  for (const std::string& env : c.plan.environments) {
+    const HumanWalk& walk = c.trial.walk_for(env);
+    if (walk.empty()) continue;
+    const ConfigSection where = c.trial.human_walks.count(env) ? points.child(env) : points;
+    where.checked([&] {
+      const World world = load_world(c.world_source(env));
+      HumanPath(walk, world.human_pose).check_inside(world.box);
+    });
+  }
 }
 
 nlohmann::json resolved_json(const StudyConfig& c, const std::string& yaml_text) {
@@ -160,11 +176,8 @@ StudyConfig load_study_config(const std::filesystem::path& path) {
   c.trial.robot_sim.noise_stddev = trial.get("robot_noise_stddev", c.trial.robot_sim.noise_stddev);
   c.trial.human_sim.noise_stddev = trial.get("human_noise_stddev", c.trial.human_sim.noise_stddev);
   c.trial.human_view_interval_s = trial.get("human_view_interval_s", c.trial.human_view_interval_s);
-  if (!(c.trial.human_view_interval_s >= 0.0 && std::isfinite(c.trial.human_view_interval_s))) {
-    trial.fail("human_view_interval_s", fmt::format("must be >= 0 s (0: the single view), got {}",
-                                                    c.trial.human_view_interval_s));
-  }
   c.trial.human_walks = parse_human_path_section(file.section("human_path"), c.plan.environments);
+  check_walks_inside(file.section("human_path"), c);
 
   c.trial.robot = parse_sensor_section(file.section("robot"), c.trial.robot);
   c.trial.human = parse_human_section(file.section("human"), human_defaults_for(c.trial.robot, c.trial.human));
@@ -175,6 +188,11 @@ StudyConfig load_study_config(const std::filesystem::path& path) {
   c.trial.objective = parse_objective_params(file.section("objective"), obj_defaults);
   const ConfigSection planning = file.section("planning");
   if (planning.present()) c.trial.planner = planner_config_from_yaml(planning, preset);  // the file's preset is the base
+  const double every = c.trial.human_view_interval_s, period = c.trial.planner.mapping_period();
+  if (!(std::isfinite(every) && (every == 0.0 || every >= period * (1.0 - 1e-9)))) {
+    trial.fail("human_view_interval_s",
+               fmt::format("must be 0 (the single view) or at least one mapping period ({} s), got {}", period, every));
+  }
   file.finish();
   file.top_level().checked([&] { c.trial.validate(); });
   c.resolved = resolved_json(c, YAML::Dump(file.root()));

@@ -51,9 +51,6 @@ void TrialConfig::validate() const {
   if (!(start_clearance >= 0.0)) {
     throw std::invalid_argument(fmt::format("start_clearance must be >= 0, got {}", start_clearance));
   }
-  if (!(human_view_interval_s >= 0.0 && std::isfinite(human_view_interval_s))) {
-    throw std::invalid_argument(fmt::format("human_view_interval_s must be >= 0, got {}", human_view_interval_s));
-  }
   for (const auto& [env, walk] : human_walks) walk.validate();
   robot.model.validate();
   human.model.validate();
@@ -61,11 +58,18 @@ void TrialConfig::validate() const {
   human_sim.validate();
   objective.validate();
   planner.validate();
-  const double ratio = planner.mapping_rate_hz / planner.planning_rate_hz;
-  if (std::fabs(ratio - std::round(ratio)) > 1e-9 || std::fabs(planner.mapping_rate_hz - std::round(planner.mapping_rate_hz)) > 1e-9) {
+  if (std::fabs(planner.mapping_rate_hz - std::round(planner.mapping_rate_hz)) > 1e-9 ||
+      planner.planning_rate_hz > planner.mapping_rate_hz) {
     throw std::invalid_argument(fmt::format(
-        "mapping rate ({} Hz) must be a whole number of Hz and a multiple of the planning rate ({} Hz)",
+        "mapping rate ({} Hz) must be a whole number of Hz and at least the planning rate ({} Hz)",
         planner.mapping_rate_hz, planner.planning_rate_hz));
+  }
+  // A view at most every mapping step (a finer interval would only count steps).
+  if (!(std::isfinite(human_view_interval_s) &&
+        (human_view_interval_s == 0.0 || human_view_interval_s >= planner.mapping_period() * (1.0 - 1e-9)))) {
+    throw std::invalid_argument(fmt::format("human_view_interval_s must be 0 (a single view) or at least one "
+                                            "mapping period ({} s), got {}",
+                                            planner.mapping_period(), human_view_interval_s));
   }
 }
 
@@ -124,7 +128,7 @@ class TrialRun {
         human_cam_(config.human.camera, config.human_sim),
         robot_cam_(config.robot.camera, config.robot_sim),
         rate_(static_cast<int>(std::lround(config.planner.mapping_rate_hz))),
-        plan_every_(static_cast<int>(std::lround(config.planner.mapping_rate_hz / config.planner.planning_rate_hz))) {
+        steps_per_plan_(config.planner.mapping_rate_hz / config.planner.planning_rate_hz) {
     if (!record_dir.empty()) {
       if (config.robot_sim.extra_downsample != 1) {
         throw std::invalid_argument(fmt::format("trial.robot_extra_downsample is {}: a recording holds whole camera "
@@ -141,6 +145,11 @@ class TrialRun {
   void schedule_views();
   void human_view(size_t j, double t);
   void place_robot();
+  // Plan n is made at the first mapping step at or after n planning periods
+  // (every steps_per_plan_-th step when that is a whole number).
+  int64_t plan_step(int64_t n) const {
+    return static_cast<int64_t>(std::ceil(static_cast<double>(n) * steps_per_plan_ - 1e-9));
+  }
   void replan(double t);
   void record_second(int64_t k, double t);
   void robot_frame(int64_t k, double t);
@@ -154,7 +163,9 @@ class TrialRun {
   RayScene scene_;
   Explorer explorer_;
   const SimulatedCamera human_cam_, robot_cam_;
-  const int rate_, plan_every_;
+  const int rate_;
+  const double steps_per_plan_;  // >= 1, not necessarily whole
+  int64_t plans_ = 0;            // plans made so far
   TrialOutcome out_;
   RobotState state_;
   std::optional<EarlyOccludedDistance> early_;
@@ -177,6 +188,7 @@ void TrialRun::schedule_views() {
   const HumanWalk& walk = config_.walk_for(world_.name);
   if (!walk.empty()) {
     walk_.emplace(walk, world_.human_pose);
+    walk_->check_inside(world_.box);  // before check_clear, whose samples grow with the length
     walk_->check_clear(scene_, kHumanClearance);
   }
   view_steps_ = {0};
@@ -220,6 +232,7 @@ void TrialRun::place_robot() {
 }
 
 void TrialRun::replan(double t) {
+  if (recorder_) recorder_->plan(t);
   const Plan plan = explorer_.plan(t, state_);
   out_.plans.push_back({t, state_.position.x(), state_.position.y(), state_.position.z(), state_.yaw,
                         plan.library_index, to_string(plan.outcome()), plan.score(), plan.planning_ms()});
@@ -287,7 +300,10 @@ TrialOutcome TrialRun::run() {
     this_plan_ms_ = 0;
     if (recorder_) recorder_->robot_state(t, state_);
     if (next_view_ < view_steps_.size() && view_steps_[next_view_] == k) human_view(next_view_++, t);
-    if (k % plan_every_ == 0 && k < steps) replan(t);
+    if (k == plan_step(plans_) && k < steps) {
+      replan(t);
+      ++plans_;
+    }
     if (k % rate_ == 0) record_second(k, t);
     out_.trajectory.push_back(state_.position.cast<float>());
     if (k == steps) break;

@@ -34,6 +34,15 @@ std::optional<std::vector<StampedState>> read_robot_states(const fs::path& file)
   return out;
 }
 
+std::optional<std::vector<double>> read_plan_stamps(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  static const char* const kFields[] = {"timestamp"};
+  std::vector<double> out;
+  for (const StampedRow& r : read_stamped_table(file, kFields)) out.push_back(r.values[0]);
+  return out;
+}
+
 DepthCamera sensor_image_camera(const DepthCamera& camera) {
   const double k = camera.downsample();
   Intrinsics in = camera.intrinsics();
@@ -62,7 +71,7 @@ double recording_depth_scale(double max_range) {
 
 namespace {
 
-SequenceCamera sequence_camera(const DepthCamera& camera) {
+SequenceCamera recording_camera(const DepthCamera& camera) {
   return {camera.intrinsics(), recording_depth_scale(camera.max_range())};
 }
 
@@ -83,13 +92,14 @@ TrialRecorder::TrialRecorder(const fs::path& dir, const ExplorerConfig& engine, 
   staging_ = temporary_path_for(fs::absolute(dir_));
   fs::create_directory(staging_);
   try {
-    human_ = std::make_unique<SequenceWriter>(staging_ / "human", sequence_camera(human_cam_));
-    robot_ = std::make_unique<SequenceWriter>(staging_ / "robot", sequence_camera(robot_cam_));
+    human_ = std::make_unique<SequenceWriter>(staging_ / "human", recording_camera(human_cam_));
+    robot_ = std::make_unique<SequenceWriter>(staging_ / "robot", recording_camera(robot_cam_));
   } catch (...) {
     fs::remove_all(staging_, ec);  // no destructor runs for a constructor that throws
     throw;
   }
   states_ = "# t x y z yaw v_x v_z yaw_rate a_x a_z yaw_accel (the robot's state at each mapping step: replay plans from it)\n";
+  plans_ = "# t (the times the trial planned at: replay plans at exactly these)\n";
 }
 
 TrialRecorder::~TrialRecorder() {
@@ -122,6 +132,8 @@ void TrialRecorder::robot_state(double t, const RobotState& s) {
                          s.yaw_accel);
 }
 
+void TrialRecorder::plan(double t) { plans_ += fmt::format("{}\n", t); }
+
 RecordedFrame TrialRecorder::robot_frame(const DepthImage& full) {
   return record(*robot_, robot_pose_, robot_t_, engine_.map.robot.camera, robot_cam_, full);
 }
@@ -130,6 +142,7 @@ void TrialRecorder::finish() {
   human_->finish();
   robot_->finish();
   write_file_atomic(staging_ / "robot" / kStateFileName, states_);
+  write_file_atomic(staging_ / "robot" / kPlanFileName, plans_);
   // The replay's engine reads the images as they are (downsample 1); the
   // objective keeps the configured camera's field of view.
   ExplorerConfig replay = engine_;

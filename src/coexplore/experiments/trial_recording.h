@@ -6,13 +6,17 @@
 //   DIR/config.yaml      the engine's config and the objective (replay section)
 //   DIR/robot/state.txt  "t x y z yaw v_x v_z yaw_rate a_x a_z yaw_accel" per
 //                        mapping step: the state the trial planned from
+//   DIR/robot/plans.txt  "t" per plan: the times the trial planned at
 //
 // The images are those the sensors deliver: every downsample-th pixel of the
 // camera, as an image of the used size with the intrinsics scaled to it, in
 // 16-bit units of depth_scale. While recording, the trial fuses exactly these
 // images (read back from disk) at exactly the poses a reader gets, so a replay
-// rebuilds its map cell for cell; the recorded trial differs from the
-// unrecorded one by that depth quantisation only (0.2 mm steps).
+// rebuilds its map cell for cell. The recorded trial is therefore its own run,
+// not the unrecorded trial of the same seed: the depths are quantised (0.2 mm
+// steps) and the engine back-projects images in double instead of taking the
+// simulator's float world points, so a few points fall into neighbouring
+// cells and the runs part after a while.
 
 #include <filesystem>
 #include <memory>
@@ -37,6 +41,11 @@ struct StampedState {
 inline constexpr const char* kStateFileName = "state.txt";
 /// Reads state.txt (FILE:LINE errors as io's tables); nullopt when there is none.
 std::optional<std::vector<StampedState>> read_robot_states(const std::filesystem::path& file);
+/// The optional file of a robot sequence listing the times the trial planned at.
+inline constexpr const char* kPlanFileName = "plans.txt";
+/// Reads plans.txt (one stamp per line, strictly increasing; FILE:LINE
+/// errors as io's tables); nullopt when there is none.
+std::optional<std::vector<double>> read_plan_stamps(const std::filesystem::path& file);
 
 /// The camera whose images are `camera`'s every downsample-th pixel: the used
 /// size, intrinsics divided by the factor, no further downsampling.
@@ -71,6 +80,8 @@ class TrialRecorder {
   void robot_state(double t, const RobotState& state);
   /// A robot frame at the last robot_state's time, from a full-size image.
   RecordedFrame robot_frame(const DepthImage& full);
+  /// A plan made at t (a line of plans.txt).
+  void plan(double t);
   /// Writes the text files and config.yaml and renames the folder to DIR.
   void finish();
 
@@ -80,7 +91,7 @@ class TrialRecorder {
   std::string objective_;
   DepthCamera human_cam_, robot_cam_;  // the sensors' image cameras
   std::unique_ptr<SequenceWriter> human_, robot_;
-  std::string states_;
+  std::string states_, plans_;
   double robot_t_ = 0.0;
   StampedPose robot_pose_;
   bool finished_ = false;

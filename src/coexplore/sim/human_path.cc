@@ -60,6 +60,19 @@ Eigen::Isometry3d HumanPath::pose_at(double t) const {
   return pose;
 }
 
+void HumanPath::check_inside(const Eigen::AlignedBox3d& box) const {
+  for (size_t i = 1; i < points_.size(); ++i) {
+    const Eigen::Vector3d& p = points_[i];
+    if (!box.contains(p)) {
+      throw std::invalid_argument(fmt::format(
+          "waypoint {} at ({:.6g}, {:.6g}, {:.6g}) lies outside the world's box [{:.6g}, {:.6g}, {:.6g}] - "
+          "[{:.6g}, {:.6g}, {:.6g}]",
+          i - 1, p.x(), p.y(),
+          p.z(), box.min().x(), box.min().y(), box.min().z(), box.max().x(), box.max().y(), box.max().z()));
+    }
+  }
+}
+
 void HumanPath::check_clear(const RayScene& scene, double radius) const {
   constexpr double kStep = 0.05;
   const int64_t n = static_cast<int64_t>(std::ceil(length() / kStep));

@@ -48,6 +48,9 @@ class HumanPath {
   double length() const { return cumulative_.back(); }
   /// Seconds the walk takes (0 when standing still).
   double duration() const { return length() / speed_; }
+  /// Throws std::invalid_argument naming the first waypoint outside `box`
+  /// (the world's): the walk must stay in the world.
+  void check_inside(const Eigen::AlignedBox3d& box) const;
   /// Throws std::invalid_argument naming the first point of the path (sampled
   /// every 5 cm) whose sphere of `radius` touches the world: a walk through a wall.
   void check_clear(const RayScene& scene, double radius) const;

@@ -109,6 +109,18 @@ TEST(StudyConfigTest, HumanPathMistakesAreNamed) {
   EXPECT_NE(message("human_path: {waypoints: [[1, 2]], pace: 1}\n").find("pace: unknown key"), std::string::npos);
   EXPECT_NE(message("trial: {human_view_interval_s: -5}\n").find("trial.human_view_interval_s"),
             std::string::npos);
+  // Inputs that would hang the trial: a view every nanosecond, a waypoint 1e9 m away.
+  EXPECT_NE(message("trial: {human_view_interval_s: 1.0e-9}\n")
+                .find("coexplore_cfg_bad.yaml:1: trial.human_view_interval_s: must be 0 (the single view) or at "
+                      "least one mapping period (0.1 s), got 1e-09"),
+            std::string::npos);
+  EXPECT_NE(message("human_path: {waypoints: [[-4, -6.5], [1.0e9, 0]]}\n")
+                .find("coexplore_cfg_bad.yaml:1: human_path.waypoints: waypoint 1 at (1e+09, 0, 1.85) lies "
+                      "outside the world's box"),
+            std::string::npos);
+  EXPECT_NE(message(envs + "human_path: {waypoints: {single_wall: [], cave: [[1.0e9, 0]]}}\n")
+                .find("human_path.waypoints.cave: waypoint 0"),
+            std::string::npos);
 }
 
 // World YAMLs in `environments`: resolved against the config's folder, keyed

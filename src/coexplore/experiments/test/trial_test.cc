@@ -148,6 +148,14 @@ TEST(TrialTest, RejectsUnknownObjectiveAndBadConfig) {
   EXPECT_THROW(run_trial(world, "nbv", 0, short_config(2)), std::invalid_argument);
   TrialConfig c = short_config(0);
   EXPECT_THROW(run_trial(world, "oavi", 0, c), std::invalid_argument);
+  // A view interval below one mapping period, and a walk far outside the world.
+  c = short_config(2);
+  c.human_view_interval_s = 1e-9;
+  EXPECT_THROW(run_trial(world, "oavi", 0, c), std::invalid_argument);
+  c.human_view_interval_s = 0.1;
+  EXPECT_NO_THROW(c.validate());
+  c.human_walks[""].waypoints = {{1e9, 0}};
+  EXPECT_THROW(run_trial(world, "oavi", 0, c), std::invalid_argument);
 }
 
 // The study runs the robot camera with every 4th ray of its 424 x 240 image

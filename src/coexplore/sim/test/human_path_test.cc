@@ -64,6 +64,22 @@ TEST(HumanPath, RejectsBadWalks) {
   EXPECT_EQ(still.pose_at(7.0).matrix(), kStart.matrix());
 }
 
+// A waypoint far outside the world is refused by name, before check_clear
+// would sample its 1e9 m in 5 cm steps.
+TEST(HumanPath, AWaypointOutsideTheWorldIsRefused) {
+  const World w = make_builtin_world("single_wall");
+  const HumanPath far(walk({{-4, -6.5}, {1e9, 0}}, 1.0, HeadYaw::kFollow), w.human_pose);
+  try {
+    far.check_inside(w.box);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("waypoint 1 at (1e+09, 0, 1.85) lies outside the world's box"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(HumanPath(walk({{-4, -6.5}}, 1.0, HeadYaw::kFollow), w.human_pose).check_inside(w.box));
+}
+
 TEST(HumanPath, AWalkThroughAWallIsRefused) {
   const World w = make_builtin_world("single_wall");  // a wall across x in [-3, 3] at y = -5
   const RayScene scene(w.mesh);
