@@ -4,6 +4,11 @@ add_executable(coexplore_cli main.cc figures.cc map_command.cc heatmap_command.c
 set_target_properties(coexplore_cli PROPERTIES OUTPUT_NAME coexplore)
 target_compile_options(coexplore_cli PRIVATE -Wall -Wextra)
 target_link_libraries(coexplore_cli PRIVATE coexplore_experiments coexplore_engine coexplore_io CLI11::CLI11 spdlog::spdlog)
+if(COEXPLORE_ROS)
+  # `replay --bag` reads ROS 1 bags through the ROS layer (src/coexplore/ros).
+  target_link_libraries(coexplore_cli PRIVATE coexplore_ros)
+  target_compile_definitions(coexplore_cli PRIVATE COEXPLORE_HAVE_ROS=1)
+endif()
 # The example through the real command line (the README's main job) and its bad-input paths.
 if(COEXPLORE_BUILD_TESTS)
   add_test(NAME coexplore_map_example_cli

@@ -64,14 +64,23 @@ std::optional<StampedPose> PoseStream::at(double t, double max_gap) const {
   return StampedPose{t, a.position + s * (b.position - a.position), a.orientation.slerp(s, b.orientation)};
 }
 
-std::pair<size_t, size_t> PoseStream::neighbours(double t) const {
+std::pair<size_t, size_t> PoseStream::neighbours(double t, double max_gap) const {
   if (samples_.empty() || !(t >= samples_.front().t && t <= samples_.back().t)) {
     throw std::invalid_argument(fmt::format("neighbours: time {} lies outside the pose stream", t));
   }
+  const size_t n = samples_.size();
+  // Samples i and i + 1 bracket a covered stretch: no time between them is
+  // farther than max_gap from both.
+  auto covered = [&](size_t i) { return i + 1 < n && samples_[i + 1].t - samples_[i].t <= 2.0 * max_gap; };
   const size_t i = floor_index(t);
-  const size_t before = samples_[i].t < t ? i : (i > 0 ? i - 1 : i);
-  const size_t after = i + 1 < samples_.size() ? i + 1 : i;
-  return {before, after};
+  // The differences about sample k: the covered stretches on either side of it.
+  auto about = [&](size_t k) -> std::pair<size_t, size_t> {
+    return {k > 0 && covered(k - 1) ? k - 1 : k, covered(k) ? k + 1 : k};
+  };
+  if (samples_[i].t == t) return about(i);
+  if (covered(i)) return {i, i + 1};
+  // Across a dropout: t is within max_gap of one of the two (or has no pose).
+  return t - samples_[i].t <= samples_[i + 1].t - t ? about(i) : about(i + 1);
 }
 
 }  // namespace coexplore

@@ -53,10 +53,13 @@ class PoseStream {
   /// position is interpolated linearly and the orientation by slerp (the
   /// shorter arc).
   std::optional<StampedPose> at(double t, double max_gap) const;
-  /// Indices of the neighbouring samples of t for a finite difference: the
-  /// last one before t and the first one after it, or the sample at t itself
-  /// where the stream ends. Requires t within the stream.
-  std::pair<size_t, size_t> neighbours(double t) const;
+  /// Indices (a, b) of the samples for a finite difference at t: the last
+  /// one before t and the first one after it (the sample at t itself where
+  /// the stream ends). A neighbour across a gap (two samples more than
+  /// 2 max_gap apart: a dropout) is not used: the difference is then taken
+  /// on the other side of t's nearest sample, or a == b when neither side
+  /// is covered. Requires t within the stream.
+  std::pair<size_t, size_t> neighbours(double t, double max_gap) const;
 
  private:
   // Index of the last sample with stamp <= t (t within the stream).

@@ -93,7 +93,49 @@ TEST(Recording, ReplayingARecordedTrialGivesItsMapAndEveryChoice) {
   RecordProperty("same_choices_from_poses", same);
 }
 
-TEST(Recording, RecordingChangesOnlyTheDepthQuantisation) {
+// Planning at 4 Hz with mapping at 10 Hz: the trial plans at the first
+// mapping step of each planning period (0, 0.3, 0.5, 0.8, ...), and the
+// recording's plans.txt makes the replay plan at exactly those times.
+TEST(Recording, PlanTimesOfAFractionalRateRatioReplayExactly) {
+  TempDir tmp;
+  const World world = load_world("single_wall");
+  TrialConfig c = recorded_config();
+  c.duration_s = 6;
+  c.human_walks.clear();
+  c.human_view_interval_s = 0;
+  c.planner.planning_rate_hz = 4.0;
+  const TrialOutcome trial = run_trial(world, "roi_csqmi", 1, c, tmp / "rec");
+  ASSERT_EQ(trial.plans.size(), 24u);
+  EXPECT_EQ(trial.plans[1].t, 0.3);
+  EXPECT_EQ(trial.plans[2].t, 0.5);
+  EXPECT_TRUE(fs::exists(tmp / "rec/robot/plans.txt"));
+  const ReplayResult r = replay(tmp / "rec");
+  expect_same_map(r.explorer->map(), *trial.map);
+  EXPECT_TRUE(r.counts["plans"]["at_recorded_stamps"].get<bool>());
+  ASSERT_EQ(r.plans.size(), trial.plans.size());
+  int best = 0;
+  for (size_t i = 0; i < r.plans.size(); ++i) {
+    const PlanRow &a = r.plans[i], &b = trial.plans[i];
+    EXPECT_EQ(a.t, b.t);
+    EXPECT_EQ(a.chosen, b.chosen) << "plan " << i;
+    EXPECT_EQ(a.outcome, b.outcome) << "plan " << i;
+    EXPECT_TRUE(a.score == b.score || (std::isnan(a.score) && std::isnan(b.score))) << "plan " << i;
+    best += b.outcome == "best";
+  }
+  std::printf("outcomes: %d of %zu best\n", best, r.plans.size());
+  EXPECT_GE(best, 6);
+  EXPECT_EQ(r.counts["plans"]["from_recorded_state"], 24);
+  // Without plans.txt the replay plans at 0.25 s steps, between the recorded states.
+  fs::remove(tmp / "rec/robot/plans.txt");
+  const ReplayResult p = replay(tmp / "rec");
+  ASSERT_GT(p.plans.size(), 1u);
+  EXPECT_EQ(p.plans[1].t, 0.25);
+  EXPECT_FALSE(p.counts["plans"]["at_recorded_stamps"].get<bool>());
+}
+
+// The recorded trial fuses the recorded images, so it is its own run: it
+// starts as the plain trial of its seed, and its map stays close to it.
+TEST(Recording, ARecordedTrialStartsAsThePlainOne) {
   TempDir tmp;
   const World world = load_world("single_wall");
   TrialConfig c = recorded_config();

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "coexplore/base/test/test_util.h"
+#include "coexplore/experiments/test/replay_test_util.h"
 #include "coexplore/io/depth_png.h"
 #include "coexplore/io/map_writers.h"
 #include "coexplore/sensor/frames.h"
@@ -22,53 +23,11 @@
 namespace coexplore {
 namespace {
 namespace fs = std::filesystem;
+using testing::every_pixel_config;
 using testing::expect_error;
+using testing::PlaneAhead;
 using testing::TempDir;
-
-// A config integrating every pixel: downsample 1, min_range 0, zeros ignored.
-ReplayConfig every_pixel_config(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double res) {
-  ReplayConfig c;
-  c.engine.map.grid = {min, max, res};
-  const Intrinsics k{16, 12, 8.0, 8.0, 7.5, 5.5};
-  c.engine.map.robot.camera = DepthCamera(k, 0.0, 5.0, 1);
-  c.engine.map.human.camera = DepthCamera(k, 0.0, 10.0, 1);
-  c.engine.objective.max_range = 5.0;
-  c.objective = "oavi";
-  return c;
-}
-
-// A sequence of `poses` (t, pose) with one image per entry of `frames`.
-void write_sequence(const fs::path& dir, const Intrinsics& k, const std::vector<std::pair<double, Eigen::Isometry3d>>& poses,
-                    const std::vector<std::pair<double, DepthImage>>& frames, double scale = 0.0002) {
-  SequenceWriter w(dir, {k, scale});
-  for (const auto& [t, p] : poses) w.add_pose(t, p);
-  for (const auto& [t, d] : frames) w.add_depth(t, d);
-  w.finish();
-}
-
-// A camera 0.1 m off the origin of an 8 m grid seeing a plane 2 m ahead in
-// every pixel: the small sequences of the schedule and error tests.
-struct PlaneAhead {
-  TempDir tmp;
-  ReplayConfig config = every_pixel_config({-4, -4, -4}, {4, 4, 4}, 0.2);
-  Intrinsics k = config.engine.map.robot.camera.intrinsics();
-  DepthImage depth{k.width, k.height, std::vector<float>(k.width * k.height, 2.0f)};
-  Eigen::Isometry3d pose = camera_pose_from_yaw({0.1, 0.1, 0.1}, 0.3);
-
-  // Writes sequence `name`: the pose at each of `pose_stamps`, the image at each of `frame_stamps`.
-  void write(const std::string& name, const std::vector<double>& pose_stamps, const std::vector<double>& frame_stamps,
-             const Eigen::Isometry3d* last_pose = nullptr) {
-    std::vector<std::pair<double, Eigen::Isometry3d>> poses;
-    for (double t : pose_stamps) poses.emplace_back(t, pose);
-    if (last_pose) poses.back().second = *last_pose;
-    std::vector<std::pair<double, DepthImage>> frames;
-    for (double t : frame_stamps) frames.emplace_back(t, depth);
-    write_sequence(tmp / name, k, poses, frames);
-  }
-  ReplayResult replay(const std::string& human, const std::string& robot) const {
-    return run_replay(config, read_sequence(tmp / human), read_sequence(tmp / robot));
-  }
-};
+using testing::write_sequence;
 
 // The TUM convention spelled out: X = (u - cx) Z / fx, Y = (v - cy) Z / fy.
 Eigen::Vector3d tum_point(const Intrinsics& k, int u, int v, double z) {
@@ -260,14 +219,12 @@ TEST(Replay, FramesOutsideThePosesOrBeyondTheGapAreSkippedAndCounted) {
 
 TEST(Replay, BadInputNamesTheProblemAndWritesNothing) {
   PlaneAhead s;
-  const Eigen::Isometry3d out = camera_pose_from_yaw({9, 0.1, 0.1}, 0.3);
   s.write("human", {0.0}, {0.0});
-  s.write("robot", {0.0, 1.0}, {0.0, 1.0}, &out);
-  expect_error<std::runtime_error>([&] { s.replay("human", "robot"); },
-                                   "depth.txt:3: the robot camera at (9, 0.1, 0.1) at t = 1 lies outside the grid");
   s.write("early", {0.0}, {0.5});
-  expect_error<std::runtime_error>([&] { s.replay("early", "human"); }, "early: no frame lies within the pose stream");
-  expect_error<std::runtime_error>([&] { s.replay("human", "early"); }, "early: no frame lies within the pose stream");
+  expect_error<std::runtime_error>([&] { s.replay("early", "human"); },
+                                   "early/depth.txt: none of its 1 frames has a pose inside the grid (max_pose_gap "
+                                   "0.05 s; skipped: 1 outside_poses)");
+  expect_error<std::runtime_error>([&] { s.replay("human", "early"); }, "early/depth.txt: none of its 1 frames");
   // A corrupt image mid-sequence: an error naming it, and no output.
   s.write("robot2", {0.0, 1.0}, {0.0, 1.0});
   testing::write_text(s.tmp / "robot2/depth/000001.png", "garbage");
@@ -339,8 +296,10 @@ TEST(RecordedRobotState, PoseAndNeighbouringVelocitiesOrTheRecordedState) {
     samples.push_back(make_stamped_pose(j / 10.0, pose(j / 10.0).translation(), q.x(), q.y(), q.z(), q.w()));
   }
   const PoseStream poses(samples);
-  const std::optional<RobotState> s = recorded_robot_state(poses, {}, 0.5, 0.05);
-  ASSERT_TRUE(s);
+  const std::optional<ReplayState> state = recorded_robot_state(poses, {}, 0.5, 0.05);
+  ASSERT_TRUE(state);
+  EXPECT_EQ(state->source, StateSource::kPoses);
+  const RobotState* s = &state->state;
   EXPECT_NEAR(s->position.x(), 0.25, 1e-12);
   EXPECT_NEAR(s->yaw, 0.1, 1e-12);
   EXPECT_NEAR(s->v_x, 0.5 * std::cos(0.1), 1e-9);  // the heading is 0.1 rad off +x
@@ -352,10 +311,11 @@ TEST(RecordedRobotState, PoseAndNeighbouringVelocitiesOrTheRecordedState) {
   rec.t = 0.5;
   rec.state = RobotState::At({7, 8, 9}, 3.0);
   rec.state.a_x = 0.25;
-  const std::optional<RobotState> r = recorded_robot_state(poses, {rec}, 0.5 + 1e-9, 0.05);
+  const std::optional<ReplayState> r = recorded_robot_state(poses, {rec}, 0.5 + 1e-9, 0.05);
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->position, Eigen::Vector3d(7, 8, 9));
-  EXPECT_EQ(r->a_x, 0.25);
+  EXPECT_EQ(r->source, StateSource::kStateFile);
+  EXPECT_EQ(r->state.position, Eigen::Vector3d(7, 8, 9));
+  EXPECT_EQ(r->state.a_x, 0.25);
 }
 
 }  // namespace

@@ -59,11 +59,27 @@ TEST(PoseStream, OutsideTheStreamAndBeyondTheGapHaveNoPose) {
 TEST(PoseStream, NeighboursForFiniteDifferences) {
   const PoseStream s({sample(0.0, {0, 0, 0}, about_z(0)), sample(1.0, {1, 0, 0}, about_z(0)),
                       sample(2.0, {2, 0, 0}, about_z(0))});
-  EXPECT_EQ(s.neighbours(1.0), std::make_pair(size_t{0}, size_t{2}));  // central at a sample
-  EXPECT_EQ(s.neighbours(1.5), std::make_pair(size_t{1}, size_t{2}));
-  EXPECT_EQ(s.neighbours(0.0), std::make_pair(size_t{0}, size_t{1}));  // one-sided at the ends
-  EXPECT_EQ(s.neighbours(2.0), std::make_pair(size_t{1}, size_t{2}));
-  EXPECT_THROW(s.neighbours(2.5), std::invalid_argument);
+  EXPECT_EQ(s.neighbours(1.0, 0.5), std::make_pair(size_t{0}, size_t{2}));  // central at a sample
+  EXPECT_EQ(s.neighbours(1.5, 0.5), std::make_pair(size_t{1}, size_t{2}));
+  EXPECT_EQ(s.neighbours(0.0, 0.5), std::make_pair(size_t{0}, size_t{1}));  // one-sided at the ends
+  EXPECT_EQ(s.neighbours(2.0, 0.5), std::make_pair(size_t{1}, size_t{2}));
+  EXPECT_THROW(s.neighbours(2.5, 0.5), std::invalid_argument);
+}
+
+// A 20 Hz stream with a 2 s dropout after t = 0.1 and an isolated sample
+// at 5: a neighbour across a dropout is never used.
+TEST(PoseStream, NeighboursAcrossADropoutAreNotUsed) {
+  std::vector<StampedPose> v;
+  for (double t : {0.0, 0.05, 0.1, 2.1, 2.15, 5.0}) v.push_back(sample(t, {t, 0, 0}, about_z(0)));
+  const PoseStream s(v);
+  const double gap = 0.05;
+  EXPECT_EQ(s.neighbours(0.07, gap), std::make_pair(size_t{1}, size_t{2}));  // inside the covered stretch
+  EXPECT_EQ(s.neighbours(0.12, gap), std::make_pair(size_t{1}, size_t{2}));  // after 0.1: backwards, not to 2.1
+  EXPECT_EQ(s.neighbours(0.1, gap), std::make_pair(size_t{1}, size_t{2}));   // at 0.1: one-sided
+  EXPECT_EQ(s.neighbours(2.08, gap), std::make_pair(size_t{3}, size_t{4}));  // before 2.1: forwards
+  EXPECT_EQ(s.neighbours(2.15, gap), std::make_pair(size_t{3}, size_t{4}));
+  EXPECT_EQ(s.neighbours(5.0, gap), std::make_pair(size_t{5}, size_t{5}));   // isolated: no difference
+  EXPECT_EQ(s.neighbours(0.12, 1.0), std::make_pair(size_t{2}, size_t{3}));  // a wider gap bridges it
 }
 
 TEST(PoseStream, RejectsUnsortedRepeatedAndNonFiniteStamps) {
