@@ -20,7 +20,7 @@ if(COEXPLORE_FUZZ)
   target_compile_features(coexplore_fuzz_readers PUBLIC cxx_std_20)
   target_compile_options(coexplore_fuzz_readers PUBLIC -fsanitize=fuzzer-no-link ${sanitizers} -ffp-contract=off)
   target_link_libraries(coexplore_fuzz_readers PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
-                        coexplore::stb assimp::assimp embree TBB::tbb)
+                        coexplore::stb ZLIB::ZLIB assimp::assimp embree TBB::tbb)
   foreach(name ply pcd depth_png observation pose config world obj)
     add_executable(fuzz_${name} fuzz_main.cc)
     target_compile_definitions(fuzz_${name} PRIVATE COEXPLORE_FUZZ_TARGET="${name}")

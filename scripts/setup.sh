@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(build-essential cmake pkg-config
   libeigen3-dev libembree-dev libtbb-dev libyaml-cpp-dev libcli11-dev
   libspdlog-dev libfmt-dev nlohmann-json3-dev liboctomap-dev libassimp-dev
-  libstb-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib
+  libstb-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib
   pybind11-dev python3-dev python3-pytest python3-numpy
   clang-16 libclang-rt-16-dev)  # the fuzz targets (scripts/fuzz.sh): libFuzzer, ASan, UBSan
 # The ROS 1 layer (src/coexplore/ros), only when COEXPLORE_ROS=ON (scripts/test.sh

@@ -1,6 +1,6 @@
 # ctest driver: replays the recorded example through the real command line
 # (it must choose what the trial chose) and checks the bad-input paths.
-# Usage: cmake -DCLI=... -DSRC=<repo> -DWORK=<scratch dir> -P check_replay.cmake
+# Usage: cmake -DCLI=... -DSRC=<repo> -DWORK=<scratch dir> [-DROS=ON] -P check_replay.cmake
 set(rec ${SRC}/examples/recorded_trial/recording)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
@@ -43,6 +43,13 @@ file(COPY ${rec}/robot/ DESTINATION ${WORK}/unsorted_robot)
 file(WRITE ${WORK}/unsorted_robot/groundtruth.txt "# t tx ty tz qx qy qz qw\n0.5 0 0 1 0 0 0 1\n0.2 0 0 1 0 0 0 1\n")
 expect_cli_failure(replay unsorted "groundtruth.txt:3: time stamp 0.2 is not later" --config ${rec}/config.yaml --human ${rec}/human
                --robot ${WORK}/unsorted_robot)
+# A build without the ROS layer says so for --bag (ROS builds test --bag in ros/test).
+if(NOT ROS)
+  file(WRITE ${WORK}/run.bag "x")
+  expect_cli_failure(replay no_ros "--bag needs the ROS layer, and this build has none" --config ${rec}/config.yaml
+                 --bag ${WORK}/run.bag)
+endif()
+expect_cli_failure(replay no_robot "give --human and --robot" --config ${rec}/config.yaml --human ${rec}/human)
 file(WRITE ${WORK}/a_file "x")
 execute_process(COMMAND ${CLI} replay --config ${rec}/config.yaml --human ${rec}/human --robot ${rec}/robot
                         --out ${WORK}/a_file RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -55,7 +62,8 @@ endif()
 execute_process(COMMAND ${CLI} trial --env two_walls --objective oavi --seed 3 --duration 2 --out ${WORK}/trial_default
                         --record ${WORK}/rec_default
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0 OR NOT "${out}${err}" MATCHES "robot_extra_downsample 4 -> 1")
+if(NOT rc EQUAL 0 OR NOT "${out}${err}" MATCHES "robot_extra_downsample 4 -> 1"
+   OR NOT "${out}${err}" MATCHES "the recorded run is its own run")
   message(FATAL_ERROR "trial --record with the default config (${rc}): ${out}${err}")
 endif()
 execute_process(COMMAND ${CLI} replay --config ${WORK}/rec_default/config.yaml --human ${WORK}/rec_default/human

@@ -1,5 +1,5 @@
 # The recorded example: a 10 s trial in single_wall with small cameras, so
-# that the recording stays small (about 300 KB), and a human who walks left
+# that the recording stays small (about 70 KB), and a human who walks left
 # and sends a second view at t = 5 s. Recorded with (from the repository root)
 #
 #   coexplore trial --env single_wall --objective oavi --seed 3 \

@@ -29,7 +29,10 @@ void register_trial_command(CLI::App& app) {
           ->check(positive_number());
   sub->add_option("--config", opt->config, "Study config YAML (trial, robot, human, objective, planning)");
   sub->add_option("--out", opt->out, "Output folder")->required();
-  sub->add_option("--record", opt->record, "Also record the frames as TUM-layout sequences: DIR/human, DIR/robot");
+  sub->add_option("--record", opt->record,
+                  "Also record the frames as TUM-layout sequences: DIR/human, DIR/robot (compressed 16-bit PNGs, "
+                  "about 45 KB per simulated second in the paper's worlds). The recorded run fuses the recorded "
+                  "images with robot_extra_downsample 1: its own run, not the unrecorded trial of this seed");
   sub->callback([opt, duration] {
     check_objective_name(opt->objective);
     StudyConfig cfg = load_study_config_or_default(
@@ -42,6 +45,12 @@ void register_trial_command(CLI::App& app) {
                    "(trial.robot_extra_downsample {} -> 1): more rays, a slower trial and a different run",
                    cfg.trial.robot_sim.extra_downsample);
       cfg.trial.robot_sim.extra_downsample = 1;
+    }
+    if (!opt->record.empty()) {
+      spdlog::info("trial: the recorded run is its own run: it fuses the recorded 16-bit depth images, not the "
+                   "simulator's points, so it differs from the unrecorded trial of seed {} (compare a replay with "
+                   "this run's outputs)",
+                   opt->seed);
     }
     const World world = load_world(opt->env);
     spdlog::info("trial: {} / {} / seed {} for {} s", world.name, opt->objective, opt->seed, cfg.trial.duration_s);

@@ -1,6 +1,6 @@
 #include "coexplore/io/depth_png.h"
 
-#include <array>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <cmath>
@@ -8,6 +8,8 @@
 #include <memory>
 #include <stb_image.h>
 #include <stdexcept>
+#include <vector>
+#include <zlib.h>
 
 #include "coexplore/base/atomic_file.h"
 #include "coexplore/base/parse_util.h"
@@ -88,30 +90,31 @@ DepthImage read_depth_png(const std::filesystem::path& path, double scale) {
 
 namespace {
 
-uint32_t crc32(const unsigned char* p, size_t n, uint32_t crc = 0) {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xedb88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  crc = ~crc;
-  for (size_t i = 0; i < n; ++i) crc = table[(crc ^ p[i]) & 0xff] ^ (crc >> 8);
-  return ~crc;
-}
-
 void put_be32(std::string& s, uint32_t v) {
   for (int k = 3; k >= 0; --k) s.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
 }
 
 void put_chunk(std::string& png, const char* type, const std::string& body) {
   put_be32(png, static_cast<uint32_t>(body.size()));
-  std::string typed = std::string(type, 4) + body;
+  const std::string typed = std::string(type, 4) + body;
   png += typed;
-  put_be32(png, crc32(reinterpret_cast<const unsigned char*>(typed.data()), typed.size()));
+  put_be32(png, static_cast<uint32_t>(
+                    ::crc32(0, reinterpret_cast<const Bytef*>(typed.data()), static_cast<uInt>(typed.size()))));
+}
+
+int paeth(int a, int b, int c) {
+  const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+  return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+}
+
+// One scanline filtered with PNG filter `type` (0-4) against the row above
+// (`up`, zeros for the first); 2 bytes per pixel.
+void filter_row(int type, const unsigned char* row, const unsigned char* up, size_t n, unsigned char* out) {
+  for (size_t i = 0; i < n; ++i) {
+    const int a = i >= 2 ? row[i - 2] : 0, b = up[i], c = i >= 2 ? up[i - 2] : 0;
+    const int pred = type == 1 ? a : type == 2 ? b : type == 3 ? (a + b) / 2 : type == 4 ? paeth(a, b, c) : 0;
+    out[i] = static_cast<unsigned char>(row[i] - pred);
+  }
 }
 
 }  // namespace
@@ -122,42 +125,48 @@ std::string encode_depth_png(int width, int height, std::span<const uint16_t> va
     throw std::invalid_argument(fmt::format("PNG of {} x {} needs {} values, got {}", width, height,
                                             static_cast<size_t>(width) * height, values.size()));
   }
-  // Filtered scanlines: filter byte 0, then big-endian 16-bit samples.
+  // Big-endian 16-bit samples, each row behind the filter that leaves the
+  // smallest bytes (read as signed: libpng's heuristic); depth surfaces are
+  // smooth, so Up, Sub or Paeth turn most bytes into small differences.
+  const size_t n = 2 * static_cast<size_t>(width);
+  std::vector<unsigned char> rows(static_cast<size_t>(height) * n), zero(n, 0), trial(n), chosen(n);
+  for (size_t i = 0; i < values.size(); ++i) {
+    rows[2 * i] = static_cast<unsigned char>(values[i] >> 8);
+    rows[2 * i + 1] = static_cast<unsigned char>(values[i] & 0xff);
+  }
   std::string raw;
-  raw.reserve(static_cast<size_t>(height) * (1 + 2 * width));
+  raw.reserve(static_cast<size_t>(height) * (1 + n));
   for (int v = 0; v < height; ++v) {
-    raw.push_back(0);
-    for (int u = 0; u < width; ++u) {
-      const uint16_t d = values[static_cast<size_t>(v) * width + u];
-      raw.push_back(static_cast<char>(d >> 8));
-      raw.push_back(static_cast<char>(d & 0xff));
+    const unsigned char* row = rows.data() + static_cast<size_t>(v) * n;
+    const unsigned char* up = v > 0 ? row - n : zero.data();
+    int best = 0;
+    uint64_t best_cost = UINT64_MAX;
+    for (int type = 0; type <= 4; ++type) {
+      filter_row(type, row, up, n, trial.data());
+      uint64_t cost = 0;
+      for (unsigned char c : trial) cost += static_cast<uint64_t>(std::abs(static_cast<signed char>(c)));
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = type;
+        chosen.swap(trial);
+      }
     }
+    raw.push_back(static_cast<char>(best));
+    raw.append(reinterpret_cast<const char*>(chosen.data()), n);
   }
-  // zlib stream of stored (uncompressed) deflate blocks, then Adler-32.
-  std::string z = {0x78, 0x01};
-  uint32_t a = 1, b = 0;
-  for (unsigned char c : raw) {
-    a = (a + c) % 65521;
-    b = (b + a) % 65521;
+  uLongf size = compressBound(static_cast<uLong>(raw.size()));
+  std::string z(size, '\0');
+  if (compress2(reinterpret_cast<Bytef*>(z.data()), &size, reinterpret_cast<const Bytef*>(raw.data()),
+                static_cast<uLong>(raw.size()), Z_DEFAULT_COMPRESSION) != Z_OK) {
+    throw std::runtime_error("zlib could not compress a depth image");
   }
-  for (size_t at = 0; at < raw.size() || at == 0; at += 65535) {
-    const size_t n = std::min<size_t>(65535, raw.size() - at);
-    const bool last = at + n >= raw.size();
-    z.push_back(last ? 1 : 0);
-    z.push_back(static_cast<char>(n & 0xff));
-    z.push_back(static_cast<char>(n >> 8));
-    z.push_back(static_cast<char>(~n & 0xff));
-    z.push_back(static_cast<char>((~n >> 8) & 0xff));
-    z.append(raw, at, n);
-    if (last) break;
-  }
-  put_be32(z, (b << 16) | a);
+  z.resize(size);
 
   std::string png("\x89PNG\r\n\x1a\n", 8);
   std::string ihdr;
   put_be32(ihdr, static_cast<uint32_t>(width));
   put_be32(ihdr, static_cast<uint32_t>(height));
-  ihdr += std::string{16, 0, 0, 0, 0};  // bit depth 16, greyscale, deflate, no filter set, no interlace
+  ihdr += std::string{16, 0, 0, 0, 0};  // bit depth 16, greyscale, deflate, adaptive filtering, no interlace
   put_chunk(png, "IHDR", ihdr);
   put_chunk(png, "IDAT", z);
   put_chunk(png, "IEND", "");

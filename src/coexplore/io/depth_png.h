@@ -24,8 +24,8 @@ DepthImage read_depth_png(const std::filesystem::path& path, double scale);
 /// can hold before anything is decoded.
 DepthImage decode_depth_png(std::string_view bytes, double scale);
 
-/// Encodes a 16-bit greyscale PNG (uncompressed deflate blocks: simple and exact;
-/// depth images compress poorly anyway). `values` is row-major, width * height.
+/// Encodes a 16-bit greyscale PNG, lossless: each row with the PNG filter that
+/// suits it, deflated with zlib. `values` is row-major, width * height.
 std::string encode_depth_png(int width, int height, std::span<const uint16_t> values);
 
 /// Writes encode_depth_png's bytes atomically.

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include <stb_image_write.h>
 
 #include "coexplore/base/test/test_util.h"
@@ -13,7 +16,7 @@ using testing::TempDir;
 
 TEST(DepthPng, RoundTripWithScaleAndZeros) {
   TempDir dir;
-  const int w = 300, h = 250;  // > 64 KiB of scanlines: several stored deflate blocks
+  const int w = 300, h = 250;  // > 64 KiB of noisy scanlines
   std::vector<uint16_t> v(w * h);
   for (int i = 0; i < w * h; ++i) v[i] = static_cast<uint16_t>((i * 7919) % 65536);
   v[0] = 0;
@@ -25,6 +28,26 @@ TEST(DepthPng, RoundTripWithScaleAndZeros) {
   for (int i = 0; i < w * h; ++i) ASSERT_FLOAT_EQ(img.depth[i], static_cast<float>(v[i] * 0.001)) << i;
   EXPECT_EQ(img.depth[0], 0.0f);  // no return stays 0
   EXPECT_FLOAT_EQ(read_depth_png(dir / "d.png", 0.25).at(5, 0), 65535 * 0.25f);
+}
+
+// A depth camera's image (a sloped floor, a wall with a step, no return
+// above the horizon) compresses to a fraction of its 16-bit samples, and
+// round trips exactly whatever filter each row took.
+TEST(DepthPng, CompressesASmoothDepthImageLosslessly) {
+  const int w = 424, h = 240;
+  std::vector<uint16_t> v(w * h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const double d = y < 80 ? 0.0 : x < 200 ? 4.0 + 0.01 * x : 2.5 + 3000.0 / (y + 20);  // metres
+      v[y * w + x] = static_cast<uint16_t>(std::lround(d / 0.0002));
+    }
+  }
+  const std::string png = encode_depth_png(w, h, v);
+  const size_t raw = static_cast<size_t>(w) * h * 2;
+  std::printf("depth PNG: %zu bytes for %zu of samples (%.1f%%)\n", png.size(), raw, 100.0 * png.size() / raw);
+  EXPECT_LT(png.size(), raw / 4);
+  const DepthImage img = decode_depth_png(png, 1.0);
+  for (int i = 0; i < w * h; ++i) ASSERT_EQ(img.depth[i], static_cast<float>(v[i])) << i;
 }
 
 TEST(DepthPng, Errors) {
@@ -61,7 +84,7 @@ TEST(DepthPng, HeadersThatLieAreNamedBeforeDecoding) {
   EXPECT_EQ(decode_depth_png(png_claiming(1, 1), 1.0).at(0, 0), 7.f);  // the unaltered picture
   expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(100000, 100000), 1.0); },
                                       "PNG header says 100000 x 100000 pixels (20.0 GB of 16-bit samples), more than "
-                                      "its 71 bytes can hold");
+                                      "its 68 bytes can hold");
   expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(0, 0), 1.0); },
                                       "PNG header says 0 x 0 pixels: no image");
   expect_error<std::invalid_argument>([] { decode_depth_png(png_claiming(5, 0), 1.0); }, "5 x 0 pixels: no image");
