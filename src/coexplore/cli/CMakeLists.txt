@@ -16,7 +16,7 @@ if(COEXPLORE_BUILD_TESTS)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_cli -P ${PROJECT_SOURCE_DIR}/examples/simple_scene/check_cli.cmake)
   set_tests_properties(coexplore_map_example_cli PROPERTIES LABELS cli)
   add_test(NAME coexplore_replay_example_cli
-           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:coexplore_cli> -DSRC=${PROJECT_SOURCE_DIR}
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:coexplore_cli> -DSRC=${PROJECT_SOURCE_DIR} -DROS=${COEXPLORE_ROS}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/replay_cli -P ${PROJECT_SOURCE_DIR}/examples/recorded_trial/check_replay.cmake)
   set_tests_properties(coexplore_replay_example_cli PROPERTIES LABELS cli)
   # Every subcommand on small inputs, the error contract, the injection, figures (test/cli_test.sh).

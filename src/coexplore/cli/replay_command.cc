@@ -70,7 +70,7 @@ void run_replay_command(const ReplayArgs& args) {
   });
   write_replay_outputs(r, args.out);
   const nlohmann::json& c = r.counts;
-  spdlog::info("replay ({}): human views {}; robot frames {}, {} of them after the first view", config.objective,
+  spdlog::info("replay ({}): human views {}; robot frames {}, {} of them older than the first view", config.objective,
                stream_summary(c["human"]), stream_summary(c["robot"]), c["robot"]["deferred_to_first_view"].get<int64_t>());
   const nlohmann::json& p = c["plans"];
   spdlog::info("replay: {} plans{} ({} from state.txt, {} from poses; {} not planned: {} without a pose, {} from an "
