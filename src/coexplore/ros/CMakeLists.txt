@@ -1,7 +1,7 @@
 # The ROS 1 layer (COEXPLORE_ROS): a thin client of the engine. Debian 12's
 # ROS 1 packages (scripts/setup.sh installs them when COEXPLORE_ROS=ON).
 #   coexplore_ros_core: the live driver and the lockstep simulator, no ROS in them;
-#   coexplore_ros:      the message conversions and the bag reader;
+#   coexplore_ros:      the message conversions, the bag reader and `replay --bag`'s input;
 #   coexplore_node, coexplore_sim_node: the nodes (the wiring only).
 # Not exported with the layers: a consumer of the installed package needs no ROS.
 find_package(PkgConfig REQUIRED)
@@ -26,7 +26,7 @@ find_path(COEXPLORE_ROS_INCLUDE_ROOT ros/serialization.h REQUIRED)
 set(COEXPLORE_ROS_CXX20_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/cxx20_include)
 coexplore_ros_cxx20_headers(${COEXPLORE_ROS_CXX20_INCLUDE} ${COEXPLORE_ROS_INCLUDE_ROOT})
 
-add_library(coexplore_ros STATIC image_conversions.cc plan_conversions.cc bag_frames.cc)
+add_library(coexplore_ros STATIC image_conversions.cc plan_conversions.cc bag_frames.cc bag_replay.cc)
 target_include_directories(coexplore_ros BEFORE PUBLIC ${COEXPLORE_ROS_CXX20_INCLUDE})
 target_compile_options(coexplore_ros PRIVATE -Wall -Wextra -ffp-contract=off)
 target_include_directories(coexplore_ros SYSTEM PUBLIC ${COEXPLORE_ROSBAG_INCLUDES})
@@ -59,11 +59,20 @@ install(DIRECTORY launch config rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/coexpl
 
 if(COEXPLORE_BUILD_TESTS)
   add_executable(coexplore_ros_test test/conversions_test.cc test/live_explorer_test.cc test/lockstep_sim_test.cc
-                                    test/bag_frames_test.cc)
+                                    test/bag_frames_test.cc test/bag_replay_test.cc)
   target_compile_options(coexplore_ros_test PRIVATE -Wall -Wextra)
   target_compile_definitions(coexplore_ros_test PRIVATE COEXPLORE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(coexplore_ros_test PRIVATE coexplore_ros GTest::gtest GTest::gtest_main)
   gtest_discover_tests(coexplore_ros_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ros)
+  # `coexplore replay --bag` through the command line, on bags of a 3 s lockstep run.
+  add_executable(coexplore_ros_write_test_bag test/write_lockstep_bag.cc)
+  target_compile_options(coexplore_ros_write_test_bag PRIVATE -Wall -Wextra)
+  target_link_libraries(coexplore_ros_write_test_bag PRIVATE coexplore_ros)
+  add_test(NAME ros_replay_bag_cli
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:coexplore_cli> -DWRITER=$<TARGET_FILE:coexplore_ros_write_test_bag>
+                   -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/config/sim.yaml -DSRC=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/replay_bag_cli -P ${CMAKE_CURRENT_SOURCE_DIR}/test/check_replay_bag.cmake)
+  set_tests_properties(ros_replay_bag_cli PROPERTIES LABELS "ros;cli")
   # Both nodes under their own master on a free port, against `coexplore trial`.
   add_test(NAME ros_sim_in_the_loop
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/sim_in_the_loop_test.py
