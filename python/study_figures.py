@@ -73,11 +73,11 @@ def read_series(path):
 
 def draw_human_walk(ax, summary):
     """A moving human: the walk, each view's position (numbered) and the FoV
-    of every view that added ROI."""
+    of every view that added ROI. Returns whether there was one to draw."""
     path = summary.get("human_path_xy")
     views = summary.get("human_views") or []
     if not path or len(views) < 2:
-        return
+        return False
     ax.plot([p[0] for p in path], [p[1] for p in path], "-", color="tab:blue", lw=1.2, alpha=0.8)
     for k, v in enumerate(views):
         if k > 0 and v["roi_marked"] > 0:
@@ -93,6 +93,7 @@ def draw_human_walk(ax, summary):
         ax.plot(v["x"], v["y"], "s", color="tab:blue", ms=3)
         ax.annotate(f"{int(v['t'])}", (v["x"], v["y"]), fontsize=5, color="tab:blue",
                     xytext=(2, -6), textcoords="offset points")
+    return True
 
 
 def trajectory_figure(study, curves):
@@ -108,6 +109,7 @@ def trajectory_figure(study, curves):
         return
     fig, axes = plt.subplots(len(envs), len(objectives), figsize=(3.4 * len(objectives), 3.4 * len(envs)),
                              squeeze=False)
+    walks = False
     for i, env in enumerate(envs):
         for j, obj in enumerate(objectives):
             ax = axes[i][j]
@@ -125,7 +127,7 @@ def trajectory_figure(study, curves):
                 xs = [p[0] for p in fov] + [fov[0][0]]
                 ys = [p[1] for p in fov] + [fov[0][1]]
                 ax.plot(xs, ys, "--", color="0.5", lw=1)
-            draw_human_walk(ax, summary)
+            walks = draw_human_walk(ax, summary) or walks
             obstacles = summary.get("occupied_xy")
             if obstacles:
                 ax.scatter([p[0] for p in obstacles], [p[1] for p in obstacles], s=1, color="k", marker="s")
@@ -143,8 +145,9 @@ def trajectory_figure(study, curves):
             ax.set_aspect("equal")
             ax.set_title(f"{env} / {LABELS.get(obj, obj)} / {seeds[0]}", fontsize=8)
             ax.tick_params(labelsize=6)
-    fig.suptitle("Top-down trajectories (colour: time; dashed: the human's FoV; black: occupied cells at the end;"
-                 " blue: a moving human's walk, views (s) and their FoVs)")
+    # A single-view study keeps the title its committed figures have.
+    fig.suptitle("Top-down trajectories (colour: time; dashed: the human's FoV; black: occupied cells at the end"
+                 + ("; blue: a moving human's walk, views (s) and their FoVs)" if walks else ")"))
     save(fig, os.path.join(study, "fig_trajectories.png"))
 
 
