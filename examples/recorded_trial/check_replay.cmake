@@ -5,17 +5,8 @@ set(rec ${SRC}/examples/recorded_trial/recording)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
-execute_process(COMMAND ${CLI} replay --config ${rec}/config.yaml --human ${rec}/human --robot ${rec}/robot
-                        --out ${WORK}/replay
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "replay failed (${rc}): ${out}${err}")
-endif()
-foreach(f plans.csv timeseries.csv map.bt cells.ply stats.json)
-  if(NOT EXISTS ${WORK}/replay/${f})
-    message(FATAL_ERROR "replay did not write ${f}")
-  endif()
-endforeach()
+include(${SRC}/examples/cli_checks.cmake)
+expect_replay(${WORK}/replay log --config ${rec}/config.yaml --human ${rec}/human --robot ${rec}/robot)
 # Every column but plan_ms (wall clock) as the recorded trial's plans.csv.
 function(without_plan_ms file var)
   file(READ ${file} text)
@@ -29,7 +20,6 @@ if(NOT got STREQUAL want OR NOT got MATCHES "^t,x,y,z,yaw,chosen,outcome,score\n
 endif()
 
 # Bad input: one line `coexplore: error: ...` naming the problem, exit 1, no output.
-include(${SRC}/examples/cli_checks.cmake)
 
 expect_cli_failure(replay no_human "not a sequence folder" --config ${rec}/config.yaml --human ${WORK}/nowhere --robot ${rec}/robot)
 expect_cli_failure(replay bad_objective "unknown objective" --config ${rec}/config.yaml --human ${rec}/human --robot ${rec}/robot
@@ -66,12 +56,8 @@ if(NOT rc EQUAL 0 OR NOT "${out}${err}" MATCHES "robot_extra_downsample 4 -> 1"
    OR NOT "${out}${err}" MATCHES "the recorded run is its own run")
   message(FATAL_ERROR "trial --record with the default config (${rc}): ${out}${err}")
 endif()
-execute_process(COMMAND ${CLI} replay --config ${WORK}/rec_default/config.yaml --human ${WORK}/rec_default/human
-                        --robot ${WORK}/rec_default/robot --out ${WORK}/replay_default
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "replaying the default-config recording failed (${rc}): ${out}${err}")
-endif()
+expect_replay(${WORK}/replay_default log --config ${WORK}/rec_default/config.yaml --human ${WORK}/rec_default/human
+              --robot ${WORK}/rec_default/robot)
 without_plan_ms(${WORK}/replay_default/plans.csv got)
 without_plan_ms(${WORK}/trial_default/plans.csv want)
 if(NOT got STREQUAL want)

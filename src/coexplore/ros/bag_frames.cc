@@ -127,30 +127,29 @@ BagFrames::BagFrames(const std::filesystem::path& path, const BagTopics& topics,
     std::vector<std::string> wanted;
     for (const auto& [t, p] : image_topics) wanted.push_back(t);
     for (const auto& [t, p] : info_topics) wanted.push_back(t);
+    // One half of a pair, kept by stamp until its partner comes (a repeated
+    // stamp keeps the newer message).
+    auto keep = [&](Pairing& p, auto& mine, const auto& partners, const ros::Time& stamp, auto value) {
+      p.counts->unmatched += static_cast<int64_t>(mine.erase(stamp));
+      mine.emplace(stamp, std::move(value));
+      if (partners.count(stamp)) emit(p, tf, stamp);
+      bound(mine, p.counts->unmatched);
+    };
     for (const rosbag::MessageInstance& m : rosbag::View(bag_->bag, rosbag::TopicQuery(wanted))) {
       if (const auto it = image_topics.find(m.getTopic()); it != image_topics.end()) {
         Pairing& p = *it->second;
-        const auto msg = m.instantiate<sensor_msgs::Image>();
-        if (!msg) {
+        if (const auto msg = m.instantiate<sensor_msgs::Image>()) {
+          keep(p, p.images, p.infos, msg->header.stamp, PendingImage{msg, m, ++p.images_seen});
+        } else {
           ++p.counts->bad;
-          continue;
         }
-        const ros::Time stamp = msg->header.stamp;
-        p.counts->unmatched += static_cast<int64_t>(p.images.erase(stamp));  // a repeated stamp: the newer one
-        p.images.emplace(stamp, PendingImage{msg, m, ++p.images_seen});
-        if (p.infos.count(stamp)) emit(p, tf, stamp);
-        bound(p.images, p.counts->unmatched);
       } else if (const auto jt = info_topics.find(m.getTopic()); jt != info_topics.end()) {
         Pairing& p = *jt->second;
-        const auto msg = m.instantiate<sensor_msgs::CameraInfo>();
-        if (!msg) {
+        if (const auto msg = m.instantiate<sensor_msgs::CameraInfo>()) {
+          keep(p, p.infos, p.images, msg->header.stamp, msg);
+        } else {
           ++p.counts->bad;
-          continue;
         }
-        const ros::Time stamp = msg->header.stamp;
-        p.infos[stamp] = msg;
-        if (p.images.count(stamp)) emit(p, tf, stamp);
-        bound(p.infos, p.counts->unmatched);
       }
     }
   } catch (const std::exception& e) {
