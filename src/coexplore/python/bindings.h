@@ -111,6 +111,19 @@ struct Engine : std::enable_shared_from_this<Engine> {
 
 // ---- conversions (convert.cc); `what` names the argument in messages ----
 
+/// Raises MemoryError with `message` (pybind11 has no C++ exception for it).
+[[noreturn]] void raise_memory_error(const std::string& message);
+/// obj as a numpy array: ValueError "{what}: not an array of numbers (numpy's
+/// reason)" when numpy cannot make one (a ragged list, a failing __array__),
+/// MemoryError naming `what` when it runs out of memory.
+py::array as_array(py::handle obj, const char* what);
+/// `a` as a C-contiguous array of T (a copy unless it is one already), numpy's
+/// casting rules; its failures raise as as_array's do.
+template <class T>
+py::array_t<T, py::array::c_style> c_array(const py::array& a, const char* what);
+/// A fresh float64 (3,) array of v.
+py::array vec3_array(const Eigen::Vector3d& v);
+
 /// A 4x4 world-from-camera array (any real dtype): finite, bottom row
 /// [0, 0, 0, 1] and a rotation block (check_rigid_pose).
 Eigen::Isometry3d to_pose(py::handle obj, const char* what);

@@ -10,16 +10,6 @@
 namespace coexplore::python {
 ExplorerConfig load_config(py::object path) { return load_explorer_config(to_path(path)); }
 
-namespace {
-
-py::array vec3_array(const Eigen::Vector3d& v) {
-  py::array_t<double> a(3);
-  for (int i = 0; i < 3; ++i) a.mutable_at(i) = v[i];
-  return a;
-}
-
-}  // namespace
-
 void bind_config(py::module_& m) {
   py::class_<PyCamera>(m, "Camera",
                        "A pinhole depth camera (optical frame: z forward, x right, y down): intrinsics in pixels, "

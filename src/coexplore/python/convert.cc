@@ -3,6 +3,7 @@
 // would not check them itself.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -28,13 +29,15 @@ bool holds(const py::array& a) {
   return a.dtype().kind() == py::dtype::of<T>().kind() && a.dtype().itemsize() == py::ssize_t(sizeof(T));
 }
 
-// obj as an array; anything numpy cannot take as an array is a ValueError too.
-py::array as_array(py::handle obj, const char* what) {
-  try {
-    return py::array::ensure(obj);
-  } catch (const py::error_already_set&) {
-  }
-  throw std::invalid_argument(fmt::format("{}: not an array", what));
+// Raises what `e` (numpy's failure to convert or copy `what`) stands for as a
+// one-line error naming the argument: MemoryError stays MemoryError, any other
+// Exception becomes a ValueError; KeyboardInterrupt and the like pass through.
+[[noreturn]] void conversion_failed(py::error_already_set& e, const char* what) {
+  if (!e.matches(PyExc_Exception)) throw;
+  std::string reason = py::str(e.value()).cast<std::string>();
+  std::replace(reason.begin(), reason.end(), '\n', ' ');
+  if (e.matches(PyExc_MemoryError)) raise_memory_error(fmt::format("{}: out of memory ({})", what, reason));
+  throw std::invalid_argument(fmt::format("{}: not an array of numbers ({})", what, reason));
 }
 
 // A real-valued array of `shape` as float64 (C order).
@@ -53,7 +56,7 @@ py::array_t<double, py::array::c_style> real_array(py::handle obj, const char* w
     throw std::invalid_argument(
         fmt::format("{}: expected shape {}{}, got {}", what, want, shape.size() == 1 ? ",)" : ")", shape_text(a)));
   }
-  return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+  return c_array<double>(a, what);
 }
 
 Eigen::Isometry3d pose_from(const double* m, const char* what) {
@@ -72,6 +75,30 @@ Eigen::Isometry3d pose_from(const double* m, const char* what) {
 }
 
 }  // namespace
+
+[[noreturn]] void raise_memory_error(const std::string& message) {
+  PyErr_SetString(PyExc_MemoryError, message.c_str());
+  throw py::error_already_set();
+}
+
+py::array as_array(py::handle obj, const char* what) {
+  // py::array::ensure would hand back a null array and drop numpy's error.
+  try {
+    return py::array(py::reinterpret_borrow<py::object>(obj));
+  } catch (py::error_already_set& e) {
+    conversion_failed(e, what);
+  }
+}
+
+template <class T>
+py::array_t<T, py::array::c_style> c_array(const py::array& a, const char* what) {
+  try {
+    return py::array_t<T, py::array::c_style | py::array::forcecast>(a);
+  } catch (py::error_already_set& e) {
+    conversion_failed(e, what);
+  }
+}
+template py::array_t<double, py::array::c_style> c_array<double>(const py::array&, const char*);
 
 Eigen::Isometry3d to_pose(py::handle obj, const char* what) {
   return pose_from(real_array(obj, what, {4, 4}).data(), what);
@@ -101,6 +128,12 @@ py::array pose_array(const Eigen::Isometry3d& pose) {
   return a;
 }
 
+py::array vec3_array(const Eigen::Vector3d& v) {
+  py::array_t<double> a(3);
+  std::copy(v.data(), v.data() + 3, a.mutable_data());
+  return a;
+}
+
 Eigen::Vector3d to_vec3(py::handle obj, const char* what) {
   const auto a = real_array(obj, what, {3});
   const Eigen::Vector3d v(a.at(0), a.at(1), a.at(2));
@@ -125,8 +158,12 @@ Points::Points(py::handle obj, const char* what) {
     span_ = {reinterpret_cast<const Eigen::Vector3f*>(array_.data()), n};
     return;
   }
-  const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array_);
-  copy_.resize(n);
+  const auto d = c_array<double>(array_, what);
+  try {
+    copy_.resize(n);
+  } catch (const std::bad_alloc&) {
+    raise_memory_error(fmt::format("{}: out of memory for a float32 copy of {} points", what, n));
+  }
   for (size_t i = 0; i < n; ++i) copy_[i] = Eigen::Vector3d(d.data()[3 * i], d.data()[3 * i + 1], d.data()[3 * i + 2]).cast<float>();
   span_ = copy_;
 }
@@ -142,11 +179,11 @@ DepthImage to_depth(py::handle obj, const PyCamera& camera, const char* what) {
   DepthImage image{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
   if (holds<uint16_t>(a)) {
     // As the depth-PNG reader converts: float(units * scale).
-    const auto u = py::array_t<uint16_t, py::array::c_style | py::array::forcecast>::ensure(a);
+    const auto u = c_array<uint16_t>(a, what);
     for (size_t i = 0; i < image.depth.size(); ++i)
       image.depth[i] = static_cast<float>(u.data()[i] * camera.depth_scale);
   } else if (holds<float>(a)) {
-    const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+    const auto f = c_array<float>(a, what);
     std::copy(f.data(), f.data() + image.depth.size(), image.depth.begin());
     // NaN and 0 are "no return", as a depth image's pixels are read; any
     // other value must be a range.

@@ -108,11 +108,8 @@ void bind_state(py::module_& m) {
            py::arg("position"), py::arg("yaw"), py::arg("v_x") = 0.0, py::arg("v_z") = 0.0, py::arg("yaw_rate") = 0.0,
            py::arg("a_x") = 0.0, py::arg("a_z") = 0.0, py::arg("yaw_accel") = 0.0,
            "A state at `position` heading `yaw`, at rest unless the rates are given.")
-      .def_property_readonly("position", [](const RobotState& s) {
-            py::array_t<double> a(3);
-            for (int i = 0; i < 3; ++i) a.mutable_at(i) = s.position[i];
-            return a;
-          }, "World position (m), a fresh float64 array.")
+      .def_property_readonly("position", [](const RobotState& s) { return vec3_array(s.position); },
+                             "World position (m), a fresh float64 array.")
       .def_readonly("yaw", &RobotState::yaw, "Heading about world z (rad).")
       .def_readonly("v_x", &RobotState::v_x, "Body forward speed (m/s).")
       .def_readonly("v_z", &RobotState::v_z, "Vertical speed (m/s).")

@@ -52,12 +52,8 @@ namespace {
 
 // A (3,) or (N, 3) array of numbers as rows of doubles; `single` for (3,).
 std::vector<Eigen::Vector3d> rows_of(py::object obj, const char* what, bool& single) {
-  py::array a;
-  try {
-    a = py::array::ensure(obj);
-  } catch (const py::error_already_set&) {
-  }
-  const char kind = a ? a.dtype().kind() : '?';
+  const py::array a = as_array(obj, what);
+  const char kind = a.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u') {
     throw std::invalid_argument(fmt::format("{}: expected an array of numbers", what));
   }
@@ -65,7 +61,7 @@ std::vector<Eigen::Vector3d> rows_of(py::object obj, const char* what, bool& sin
   if (!((single && a.shape(0) == 3) || (a.ndim() == 2 && a.shape(1) == 3))) {
     throw std::invalid_argument(fmt::format("{}: expected shape (3,) or (N, 3)", what));
   }
-  const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+  const auto d = c_array<double>(a, what);
   std::vector<Eigen::Vector3d> rows(single ? 1 : static_cast<size_t>(a.shape(0)));
   for (size_t i = 0; i < rows.size(); ++i) rows[i] = Eigen::Vector3d(d.data() + 3 * i);
   return rows;

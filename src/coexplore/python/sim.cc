@@ -35,12 +35,6 @@ SimulatedCamera sim_camera(const PyCamera& camera, double noise_stddev, int extr
   return SimulatedCamera(camera.camera, o);
 }
 
-py::array vec3(const Eigen::Vector3d& v) {
-  py::array_t<double> a(3);
-  for (int i = 0; i < 3; ++i) a.mutable_at(i) = v[i];
-  return a;
-}
-
 struct TrialResult {
   py::dict series, summary;
   py::array trajectory;
@@ -113,7 +107,7 @@ void bind_trial_config(py::module_& m) {
               py::gil_scoped_release release;
               start = sample_robot_start(w.world, w.scene, radius, trial_stream_seed(seed, 1));
             }
-            return vec3(start);
+            return vec3_array(start);
           },
           py::arg("world"), py::arg("seed"), "The robot's start position (m) in a trial of `world` with `seed`.");
   m.def(
@@ -135,8 +129,8 @@ void bind_sim(py::module_& m) {
                                                 "A ground-truth world: a triangle mesh, the map box and the human's pose.")
       .def_property_readonly("name", [](const PyWorld& w) { return w.world.name; }, "The world's name.")
       .def_property_readonly("description", [](const PyWorld& w) { return w.world.description; }, "What it is.")
-      .def_property_readonly("box_min", [](const PyWorld& w) { return vec3(w.world.box.min()); }, "Map box lower corner (m).")
-      .def_property_readonly("box_max", [](const PyWorld& w) { return vec3(w.world.box.max()); }, "Map box upper corner (m).")
+      .def_property_readonly("box_min", [](const PyWorld& w) { return vec3_array(w.world.box.min()); }, "Map box lower corner (m).")
+      .def_property_readonly("box_max", [](const PyWorld& w) { return vec3_array(w.world.box.max()); }, "Map box upper corner (m).")
       .def_property_readonly("resolution", [](const PyWorld& w) { return w.world.resolution; }, "Suggested cell edge (m).")
       .def_property_readonly("human_pose", [](const PyWorld& w) { return pose_array(w.world.human_pose); },
                              "The human's head camera, 4x4 world-from-camera.")

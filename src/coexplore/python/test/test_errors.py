@@ -201,3 +201,86 @@ def test_equal_dtypes_are_accepted(cast):
     other = coexplore.Explorer(coexplore.load_config(EXAMPLE / "config.yaml"), "oavi")
     other.add_human_view(0.0, HUMAN_POSE, points=cast(CLOUD.astype(np.float32)))
     np.testing.assert_array_equal(other.map.log_odds, native.map.log_odds)
+
+
+class RaisingArray:
+    """An object whose __array__ raises: numpy's conversion of it fails."""
+
+    def __array__(self, *args, **kwargs):
+        raise RuntimeError("boom")
+
+
+RAGGED = [[0.0, 0.0, 1.0], [0.0, 1.0]]  # numpy cannot make an array of it
+
+
+def unconvertible_calls(seen):
+    """(name, call, argument name) for every argument path that converts an array."""
+    m, cam = seen.map, seen.config.robot_camera
+    world = coexplore.load_world("single_wall")
+    return [
+        ("points ragged", lambda bad: seen.add_human_view(1.0, HUMAN_POSE, points=bad), "add_human_view: points"),
+        ("robot points", lambda bad: seen.add_robot_frame(1.0, HUMAN_POSE, points=bad), "add_robot_frame: points"),
+        ("pose", lambda bad: seen.add_human_view(1.0, bad, points=CLOUD), "add_human_view: pose"),
+        ("depth", lambda bad: seen.add_robot_frame(1.0, HUMAN_POSE, depth=bad, camera=cam), "add_robot_frame: depth"),
+        ("position", lambda bad: seen.plan(1.0, bad, 0.0), "plan: position"),
+        ("velocity", lambda bad: seen.plan(1.0, [0.0, 0.0, 1.6], 0.0, velocity=bad), "plan: velocity"),
+        ("state", lambda bad: coexplore.RobotState(bad, 0.0), "RobotState: position"),
+        ("camera pose", lambda bad: coexplore.camera_pose_from_yaw(bad, 0.0), "camera_pose_from_yaw: position"),
+        ("roi", lambda bad: seen.roi_contains(bad), "roi_contains: point"),
+        ("poses", lambda bad: coexplore.score_viewpoints(m, "oavi", bad), "score_viewpoints: poses"),
+        ("cells", lambda bad: m.world_to_cell(bad), "world_to_cell: points"),
+        ("centres", lambda bad: m.cell_to_world(bad), "cell_to_world: cells"),
+        ("contains", lambda bad: m.contains(bad), "contains: points"),
+        ("render", lambda bad: world.render_depth(bad, cam), "render_depth: pose"),
+        ("capture", lambda bad: world.capture(bad, cam), "capture: pose"),
+        ("contact", lambda bad: world.sphere_contact(bad, 0.3), "sphere_contact: point"),
+    ]
+
+
+def test_unconvertible_arrays(seen):
+    """Every array argument numpy cannot convert (a ragged list, an object whose
+    __array__ raises) is a one-line ValueError naming the argument and numpy's
+    reason, never a crash; a list of poses with one ragged pose is too."""
+    before = seen.map.log_odds.copy()
+    for name, call, what in unconvertible_calls(seen):
+        for bad, reason in [(RAGGED, "inhomogeneous"), (RaisingArray(), "boom")]:
+            with pytest.raises(ValueError) as e:
+                call(bad)
+            one_line(e, what, "not an array of numbers", reason)
+    with pytest.raises(ValueError) as e:
+        coexplore.score_viewpoints(seen.map, "oavi", [HUMAN_POSE, HUMAN_POSE[:3]])
+    one_line(e, "score_viewpoints: poses", "not an array of numbers")
+    np.testing.assert_array_equal(seen.map.log_odds, before)
+
+
+def test_failed_copy_is_a_memory_error():
+    """A conversion whose copy cannot be allocated (here a zero-stride view of
+    2^40 rows, under a 3 GB address-space limit) raises MemoryError naming the
+    argument instead of crashing. Run in a child, which the limit confines."""
+    import subprocess
+    import sys
+    import textwrap
+    script = textwrap.dedent(f"""
+        import resource
+        resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))
+        import numpy as np
+        import coexplore
+        ex = coexplore.Explorer(coexplore.load_config({str(EXAMPLE / "config.yaml")!r}), "oavi")
+        pose = np.eye(4)
+        pose[:3, 3] = {HUMAN_POSE[:3, 3].tolist()!r}
+        huge = np.broadcast_to(np.float32([0, 0, 4]), (1 << 40, 3))  # a view: no memory
+        for name, call in [("add_human_view: points", lambda: ex.add_human_view(0.0, pose, points=huge)),
+                           ("contains: points", lambda: ex.map.contains(huge)),
+                           ("score_viewpoints: poses",
+                            lambda: coexplore.score_viewpoints(ex.map, "oavi", np.broadcast_to(pose, (1 << 40, 4, 4))))]:
+            try:
+                call()
+            except MemoryError as e:
+                assert name in str(e) and "\\n" not in str(e), str(e)
+                print("MemoryError:", e)
+            else:
+                raise SystemExit(name + ": no MemoryError")
+    """)
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, f"rc {r.returncode}: {r.stdout} {r.stderr}"
+    assert r.stdout.count("MemoryError:") == 3, r.stdout
