@@ -70,4 +70,16 @@ if(COEXPLORE_BUILD_TESTS)
                    --package-path ${PROJECT_BINARY_DIR}/ros_package --cli $<TARGET_FILE:coexplore_cli>
                    --work ${CMAKE_CURRENT_BINARY_DIR}/sim_in_the_loop)
   set_tests_properties(ros_sim_in_the_loop PROPERTIES LABELS ros TIMEOUT 900)
+  # A recorded sequence played to coexplore_node by a rospy script under
+  # roscore on a free port; the saved map against OctoMap fed the same frames.
+  add_executable(coexplore_octomap_reference test/octomap_reference.cc)
+  target_compile_options(coexplore_octomap_reference PRIVATE -Wall -Wextra)
+  target_link_libraries(coexplore_octomap_reference PRIVATE coexplore_experiments coexplore_octomap)
+  set(recording ${PROJECT_SOURCE_DIR}/examples/recorded_trial/recording)
+  add_test(NAME ros_recorded_sequence
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/recorded_sequence_test.py
+                   --node $<TARGET_FILE:coexplore_node> --reference $<TARGET_FILE:coexplore_octomap_reference>
+                   --package-path ${PROJECT_BINARY_DIR}/ros_package --recording ${recording}
+                   --config ${recording}/config.yaml --work ${CMAKE_CURRENT_BINARY_DIR}/recorded_sequence)
+  set_tests_properties(ros_recorded_sequence PROPERTIES LABELS ros TIMEOUT 600)
 endif()

@@ -50,6 +50,10 @@ sensor_msgs::Image image_from_depth(const DepthImage& depth, const std::string& 
 DepthCamera camera_from_info(const sensor_msgs::CameraInfo& info, const DepthCamera& configured);
 /// The CameraInfo of `camera` (plumb_bob, zero distortion, P = [K | 0]).
 sensor_msgs::CameraInfo info_from_camera(const DepthCamera& camera);
+/// An Image with the camera that took it and the camera's pose: the engine's
+/// frame at the image's stamp. The image must have the camera's size.
+DepthFrame frame_from_image(const sensor_msgs::Image& image, const DepthCamera& camera,
+                            const Eigen::Isometry3d& world_from_camera, double depth_scale);
 /// An Image + CameraInfo pair with the camera's pose: the engine's frame.
 /// The pair must have the same stamp and the image the camera's size.
 DepthFrame frame_from_messages(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info,
@@ -63,6 +67,9 @@ DepthFrame frame_from_messages(const sensor_msgs::Image& image, const sensor_msg
 Eigen::Isometry3d isometry(const geometry_msgs::Transform& transform);
 /// The transform of an isometry (its rotation block must be a rotation).
 geometry_msgs::Transform transform(const Eigen::Isometry3d& pose);
+/// A frame id as tf2 names it: without the leading '/' of tf1's names (tf2
+/// strips it from the transforms it receives and refuses it in a lookup).
+std::string tf2_frame_id(const std::string& frame_id);
 /// The transform target <- source at `stamp` if tf2 holds it. tf2 reads stamp
 /// 0 as "the latest", so a frame stamped 0 takes the transform at 0 (from 1 ns
 /// later when a later one exists), never a later one.

@@ -143,6 +143,15 @@ sensor_msgs::CameraInfo info_from_camera(const DepthCamera& camera) {
   return info;
 }
 
+DepthFrame frame_from_image(const sensor_msgs::Image& image, const DepthCamera& camera,
+                            const Eigen::Isometry3d& world_from_camera, double depth_scale) {
+  const Intrinsics& k = camera.intrinsics();
+  if (image.width != static_cast<uint32_t>(k.width) || image.height != static_cast<uint32_t>(k.height)) {
+    fail(fmt::format("image is {}x{}, the camera {}x{}", image.width, image.height, k.width, k.height));
+  }
+  return DepthFrame{seconds(image.header.stamp), world_from_camera, depth_from_image(image, depth_scale), camera};
+}
+
 DepthFrame frame_from_messages(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info,
                                const Eigen::Isometry3d& world_from_camera, const DepthCamera& configured,
                                double depth_scale) {
@@ -153,8 +162,7 @@ DepthFrame frame_from_messages(const sensor_msgs::Image& image, const sensor_msg
   if (image.width != info.width || image.height != info.height) {
     fail(fmt::format("image is {}x{}, camera_info says {}x{}", image.width, image.height, info.width, info.height));
   }
-  return DepthFrame{seconds(image.header.stamp), world_from_camera, depth_from_image(image, depth_scale),
-                    camera_from_info(info, configured)};
+  return frame_from_image(image, camera_from_info(info, configured), world_from_camera, depth_scale);
 }
 
 Eigen::Isometry3d isometry(const geometry_msgs::Transform& tf) {
@@ -181,6 +189,10 @@ geometry_msgs::Transform transform(const Eigen::Isometry3d& pose) {
   tf.rotation.z = q.z();
   tf.rotation.w = q.w();
   return tf;
+}
+
+std::string tf2_frame_id(const std::string& frame_id) {
+  return frame_id.starts_with('/') ? frame_id.substr(1) : frame_id;
 }
 
 std::optional<geometry_msgs::TransformStamped> transform_at(const tf2::BufferCore& tf, const std::string& target,

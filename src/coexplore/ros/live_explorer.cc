@@ -51,13 +51,32 @@ void LiveOptions::validate() const {
   if (!(stats_period_s >= 0 && std::isfinite(stats_period_s))) {
     throw std::invalid_argument(fmt::format("stats period must be >= 0 s, got {}", stats_period_s));
   }
+  if (max_deferred_frames < 0) {
+    throw std::invalid_argument(fmt::format("max_deferred_frames must be >= 0, got {}", max_deferred_frames));
+  }
 }
 
 LiveExplorer::LiveExplorer(const ExplorerConfig& config, std::string_view objective, LiveOptions options)
     : explorer_(config, objective), options_((options.validate(), options)) {}
 
+bool LiveExplorer::stamp_is_new(LiveStream stream, double t, FrameResult& r) {
+  if (!std::isfinite(t)) return true;  // the engine says what is wrong with it
+  std::optional<double>& last = last_taken_t_[static_cast<int>(stream)];
+  if (last && !(t > *last)) {
+    r.fate = FrameFate::kRejected;
+    r.error = fmt::format("its stamp ({} s) is not later than the last {} frame's ({} s): stamp each image (and its "
+                          "transform) with the time it was taken",
+                          t, stream == LiveStream::kHuman ? "human" : "robot", *last);
+    ++counters_.rejected;
+    return false;
+  }
+  last = t;
+  return true;
+}
+
 FrameResult LiveExplorer::human_view(const DepthFrame& f) {
   FrameResult r;
+  if (!stamp_is_new(LiveStream::kHuman, f.t, r)) return r;
   try {
     r.report = explorer_.add_human_view(f.t, f.world_from_camera, f.depth, f.camera);
     ++counters_.human_fused;
@@ -66,10 +85,27 @@ FrameResult LiveExplorer::human_view(const DepthFrame& f) {
     r.error = e.what();
     ++counters_.rejected;
   }
+  for (; !deferred_.empty() && !explorer_.roi_views().empty(); deferred_.pop_front()) fuse_robot(deferred_.front());
   return r;
 }
 
 FrameResult LiveExplorer::robot_frame(const DepthFrame& f) {
+  if (std::isfinite(f.t) && (!robot_handled_t_ || f.t > *robot_handled_t_)) robot_handled_t_ = f.t;
+  FrameResult r;
+  if (!stamp_is_new(LiveStream::kRobot, f.t, r)) return r;
+  if (!explorer_.roi_views().empty()) return fuse_robot(f);
+  // The engine fuses robot frames only once an ROI exists.
+  ++counters_.robot_deferred;
+  deferred_.push_back(f);
+  if (deferred_.size() > static_cast<size_t>(options_.max_deferred_frames)) {
+    deferred_.pop_front();
+    ++counters_.robot_dropped_before_view;
+  }
+  r.fate = FrameFate::kDeferred;
+  return r;
+}
+
+FrameResult LiveExplorer::fuse_robot(const DepthFrame& f) {
   FrameResult r;
   try {
     r.report = explorer_.add_robot_frame(f.t, f.world_from_camera, f.depth, f.camera);
@@ -80,7 +116,6 @@ FrameResult LiveExplorer::robot_frame(const DepthFrame& f) {
     r.error = e.what();
     ++counters_.rejected;
   }
-  if (!robot_handled_t_ || f.t > *robot_handled_t_) robot_handled_t_ = f.t;
   return r;
 }
 
@@ -107,6 +142,22 @@ void LiveExplorer::odometry(double t, const RobotState& measured) {
   if (!std::isfinite(t)) return;
   odometry_seen_ = true;
   if (pending_ || !next_plan_t_ || t >= *next_plan_t_ - kTimeSlack) pending_ = Pending{t, measured};
+}
+
+std::string LiveExplorer::waiting_for() const {
+  if (explorer_.roi_views().empty()) {
+    return deferred_.empty() ? "no human view yet"
+                             : fmt::format("no human view yet ({} robot frames wait for it)", deferred_.size());
+  }
+  if (!pending_) {
+    return odometry_seen_ || last_fused_ ? "" : "no robot frame or odometry yet";
+  }
+  if (plan_ready()) return "";
+  return robot_handled_t_ ? fmt::format("the plan at t = {:.3f} s waits for the robot frames up to t = {:.3f} s "
+                                        "(the robot stream has reached t = {:.3f} s)",
+                                        pending_->t, pending_->t - explorer_.config().planner.mapping_period(),
+                                        *robot_handled_t_)
+                          : fmt::format("the plan at t = {:.3f} s waits for a robot frame", pending_->t);
 }
 
 bool LiveExplorer::plan_ready() const {
@@ -155,6 +206,8 @@ nlohmann::json LiveExplorer::counters_json() const {
           {"robot_fused", c.robot_fused},
           {"rejected", c.rejected},
           {"bad_messages", c.bad_messages},
+          {"robot_deferred_to_first_view", c.robot_deferred},
+          {"robot_dropped_before_view", c.robot_dropped_before_view},
           {"human_dropped_no_pose", c.human_dropped_no_pose},
           {"robot_dropped_no_pose", c.robot_dropped_no_pose},
           {"plans", c.plans},
@@ -194,6 +247,9 @@ void LiveExplorer::reset() {
   pending_.reset();
   odometry_seen_ = false;
   last_fused_.reset();
+  deferred_.clear();
+  last_taken_t_[0].reset();
+  last_taken_t_[1].reset();
   last_plan_ = nullptr;
 }
 

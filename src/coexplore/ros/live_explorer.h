@@ -7,6 +7,7 @@
 // The ROS node only converts messages and calls it.
 
 #include <Eigen/Geometry>
+#include <deque>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -41,6 +42,10 @@ struct LiveOptions {
   double tracking_tolerance_m = 0.3;
   /// Statistics are published at most once per this many seconds of stream time.
   double stats_period_s = 1.0;
+  /// Robot frames that come before the first human view wait for it (then go
+  /// in with their own stamps, in order, as `coexplore replay` does); at most
+  /// this many, the oldest dropped first (counted).
+  int max_deferred_frames = 50;
 
   /// Throws std::invalid_argument naming the bad value.
   void validate() const;
@@ -50,6 +55,7 @@ struct LiveOptions {
 enum class FrameFate {
   kFused,     ///< handed to the engine
   kRejected,  ///< the engine refused it (message in FrameResult::error)
+  kDeferred,  ///< a robot frame held until the first human view
 };
 
 struct FrameResult {
@@ -82,14 +88,17 @@ class LiveExplorer {
   /// objective or option.
   LiveExplorer(const ExplorerConfig& config, std::string_view objective, LiveOptions options = {});
 
-  /// A human view (marks the ROI and is fused).
+  /// A human view (marks the ROI and is fused). The first one also fuses the
+  /// robot frames deferred until it. A view stamped no later than the last
+  /// one taken is rejected (an unset stamp or a replayed message).
   FrameResult human_view(const DepthFrame& frame);
   /// A robot depth frame, fused (every one: the map is the one OctoMap would
   /// build from the same frames; the mapping rate is the simulator's). Until
   /// any odometry arrives, fused frames also drive the plans: one reaching the
   /// next planning time makes a plan pending from the camera's pose (its
   /// position, the heading of its optical axis, the velocity since the last
-  /// fused frame).
+  /// fused frame). Before the first human view the frame is deferred. A frame
+  /// stamped no later than the last one taken is rejected.
   FrameResult robot_frame(const DepthFrame& frame);
   /// A frame that never reached the engine: counted, and a robot frame still
   /// tells the planner that the stream has reached time t.
@@ -101,6 +110,9 @@ class LiveExplorer {
   void odometry(double t, const RobotState& measured);
   /// True when a plan is pending.
   bool plan_pending() const { return pending_.has_value(); }
+  /// What the next plan waits for, in words for a log line ("no human view
+  /// yet", ...), or "" when it waits only for its time to come.
+  std::string waiting_for() const;
   /// True when a pending plan has its inputs: a human view, and (after the
   /// first plan) the robot stream handled up to one mapping period before it.
   bool plan_ready() const;
@@ -128,19 +140,25 @@ class LiveExplorer {
  private:
   struct Counters {
     int64_t human_fused = 0, robot_fused = 0, rejected = 0, bad_messages = 0;
+    int64_t robot_deferred = 0, robot_dropped_before_view = 0;
     int64_t human_dropped_no_pose = 0, robot_dropped_no_pose = 0;
     int64_t plans = 0, plans_on_stale_map = 0, plans_from_odometry = 0;
   };
   // The reference while the robot tracks it, else the measured state.
   RobotState planning_state(double t, const RobotState& measured, bool& from_odometry) const;
   nlohmann::json counters_json() const;
+  FrameResult fuse_robot(const DepthFrame& frame);
 
   Explorer explorer_;
   LiveOptions options_;
   Counters counters_;
   std::optional<double> robot_handled_t_, next_plan_t_, last_stats_t_;
+  std::optional<double> last_taken_t_[2];  // per LiveStream: the last frame fused or deferred
+  // Rejects (counted, with the reason) a frame not later than the stream's last; else remembers its time.
+  bool stamp_is_new(LiveStream stream, double t, FrameResult& r);
   bool odometry_seen_ = false;
   std::optional<DepthFrame> last_fused_;  // pose and time only (no image), for the velocity
+  std::deque<DepthFrame> deferred_;       // robot frames before the first human view
   void frame_drives_plan(const DepthFrame& frame);
   struct Pending {
     double t;

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "coexplore/engine/explorer_config.h"
+#include "coexplore/experiments/replay.h"
 
 namespace coexplore::ros1 {
 
@@ -20,11 +20,15 @@ T param(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) 
   return value;
 }
 
-/// The engine's config from the file named by ~config (required).
-inline ExplorerConfig config_param(const ros::NodeHandle& pnh) {
+/// The file named by ~config (required), read as `coexplore replay` reads
+/// it: the engine's sections, and `replay` (whose objective is the default).
+inline ReplayConfig replay_config_param(const ros::NodeHandle& pnh) {
   const std::string path = param<std::string>(pnh, "config", "");
   if (path.empty()) throw std::invalid_argument(pnh.resolveName("config") + " is not set (the YAML config file)");
-  return load_explorer_config(path);
+  return load_replay_config(path);
 }
+
+/// The engine's config from the file named by ~config.
+inline ExplorerConfig config_param(const ros::NodeHandle& pnh) { return replay_config_param(pnh).engine; }
 
 }  // namespace coexplore::ros1

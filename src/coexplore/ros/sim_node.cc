@@ -215,8 +215,9 @@ class SimNode {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "coexplore_sim_node");
+  const ros::NodeHandle nh;  // alive until main returns, so that a fatal error is still logged
   try {
-    coexplore::ros1::SimNode node{ros::NodeHandle(), ros::NodeHandle("~")};
+    coexplore::ros1::SimNode node{nh, ros::NodeHandle("~")};
     ros::AsyncSpinner spinner(1);  // plans and stats arrive while run() waits
     spinner.start();
     const bool ok = node.run();

@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <boost/make_shared.hpp>
+
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
 
+#include "coexplore/ros/camera_info_buffer.h"
 #include "coexplore/ros/lockstep_sim.h"
 #include "coexplore/ros/test/ros_test_util.h"
 #include "coexplore/sensor/frames.h"
@@ -131,6 +134,60 @@ TEST(FrameConversion, ImageAndInfoGiveTheEnginesFrameAndTheSamePoints) {
   for (size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], want[i]) << i;
   info.header.stamp = stamp(12.6);
   EXPECT_THROW(frame_from_messages(img, info, pose, camera, 0.001), std::invalid_argument);
+}
+
+TEST(FrameConversion, AnImageWithTheConfiguredCameraMustHaveItsSize) {
+  const DepthCamera camera(Intrinsics{6, 4, 5.0, 5.0, 2.5, 1.5}, 0.1, 5.0, 1);
+  sensor_msgs::Image img = image_from_depth(ramp(6, 4));
+  img.header.stamp = stamp(3.25);
+  const Eigen::Isometry3d pose = camera_pose_from_yaw({1.0, 2.0, 1.5}, 0.3);
+  const DepthFrame f = frame_from_image(img, camera, pose, 0.001);
+  EXPECT_EQ(f.t, 3.25);
+  EXPECT_EQ(f.camera.intrinsics().fx, 5.0);
+  EXPECT_EQ(f.depth.depth, depth_from_image(img, 0.001).depth);
+  const sensor_msgs::Image other = image_from_depth(ramp(8, 4));
+  try {
+    frame_from_image(other, camera, pose, 0.001);
+    FAIL() << "no error for an image of another size";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "image is 8x4, the camera 6x4");
+  }
+}
+
+TEST(FrameIds, Tf2NamesHaveNoLeadingSlash) {
+  EXPECT_EQ(tf2_frame_id("/robot_camera_optical"), "robot_camera_optical");
+  EXPECT_EQ(tf2_frame_id("map"), "map");
+  EXPECT_EQ(tf2_frame_id("a/b"), "a/b");
+  EXPECT_EQ(tf2_frame_id(""), "");
+  // A lookup under the tf1 name finds what tf2 stored from a tf1-style transform.
+  tf2::BufferCore tf;
+  geometry_msgs::TransformStamped t;
+  t.header.frame_id = "/map";
+  t.child_frame_id = "/cam";
+  t.header.stamp = stamp(1.0);
+  t.transform.rotation.w = 1.0;
+  ASSERT_TRUE(tf.setTransform(t, "test"));
+  EXPECT_FALSE(transform_at(tf, "map", "/cam", stamp(1.0)));
+  EXPECT_TRUE(transform_at(tf, tf2_frame_id("/map"), tf2_frame_id("/cam"), stamp(1.0)));
+}
+
+TEST(CameraInfoBuffer, FindsTheImagesOwnOrTheNewestAndKeepsABoundedNumber) {
+  CameraInfoBuffer infos(3);
+  EXPECT_TRUE(infos.empty());
+  EXPECT_FALSE(infos.latest());
+  for (int k = 0; k < 5; ++k) {
+    auto m = boost::make_shared<sensor_msgs::CameraInfo>();
+    m->header.stamp = stamp(0.1 * k);
+    m->width = static_cast<uint32_t>(10 + k);
+    infos.add(m);
+  }
+  infos.add(nullptr);
+  EXPECT_EQ(infos.size(), 3u);
+  EXPECT_EQ(infos.at(stamp(0.3))->width, 13u);
+  EXPECT_FALSE(infos.at(stamp(0.1)));  // gone: the oldest go first
+  EXPECT_FALSE(infos.at(stamp(0.35)));
+  EXPECT_EQ(infos.latest()->width, 14u);
+  EXPECT_THROW(CameraInfoBuffer(0), std::invalid_argument);
 }
 
 TEST(PoseConversion, TransformRoundTripAndNormalisation) {

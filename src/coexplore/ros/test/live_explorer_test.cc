@@ -130,8 +130,81 @@ TEST_F(LiveExplorerTest, ARejectedFrameSaysWhy) {
   const FrameResult r = live_.human_view(f);
   EXPECT_EQ(r.fate, FrameFate::kRejected);
   EXPECT_NE(r.error.find("outside the map"), std::string::npos) << r.error;
-  EXPECT_EQ(live_.robot_frame(robot_at(0.0)).fate, FrameFate::kRejected);  // no human view yet
-  EXPECT_EQ(counter(live_, "rejected"), 2);
+  EXPECT_EQ(live_.robot_frame(robot_at(0.0)).fate, FrameFate::kDeferred);  // no human view yet
+  EXPECT_EQ(counter(live_, "rejected"), 1);
+}
+
+TEST_F(LiveExplorerTest, RobotFramesBeforeTheFirstHumanViewWaitForItAndGoInInOrder) {
+  // Frames from a moving robot, so that the order they go in matters.
+  std::vector<DepthFrame> frames;
+  for (int k = 0; k < 3; ++k) {
+    frames.push_back(robot_at(0.1 * k));
+    frames.back().world_from_camera.translation().x() += 0.2 * k;
+  }
+  for (const DepthFrame& f : frames) EXPECT_EQ(live_.robot_frame(f).fate, FrameFate::kDeferred);
+  EXPECT_EQ(live_.waiting_for(), "no human view yet (3 robot frames wait for it)");
+  EXPECT_FALSE(live_.plan_pending());
+  ASSERT_EQ(live_.human_view(sim_.human_view()).fate, FrameFate::kFused);
+  EXPECT_EQ(counter(live_, "robot_fused"), 3);
+  EXPECT_EQ(counter(live_, "robot_deferred_to_first_view"), 3);
+  // The map of the view, then the frames in their order.
+  LiveExplorer in_order(testing::sim_config(), "oavi");
+  in_order.human_view(sim_.human_view());
+  for (const DepthFrame& f : frames) ASSERT_EQ(in_order.robot_frame(f).fate, FrameFate::kFused);
+  const OccupancyGrid &a = live_.explorer().map(), &b = in_order.explorer().map();
+  ASSERT_EQ(a.num_cells(), b.num_cells());
+  for (int64_t i = 0; i < a.num_cells(); ++i) ASSERT_EQ(a.log_odds(i), b.log_odds(i)) << i;
+  // The deferred frames drive the plans as they go in: the newest is pending.
+  const std::optional<Plan> plan = live_.plan_if_due();
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(plan->t, frames.back().t);
+}
+
+TEST_F(LiveExplorerTest, AtMostMaxDeferredFramesWaitTheOldestDropped) {
+  LiveOptions options;
+  options.max_deferred_frames = 2;
+  LiveExplorer live(testing::sim_config(), "oavi", options);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(live.robot_frame(robot_at(0.1 * k)).fate, FrameFate::kDeferred);
+  live.human_view(sim_.human_view());
+  EXPECT_EQ(counter(live, "robot_fused"), 2);
+  EXPECT_EQ(counter(live, "robot_dropped_before_view"), 3);
+  EXPECT_EQ(live.explorer().stats()["robot_frames"]["frames"], 2);
+  options.max_deferred_frames = -1;
+  EXPECT_THROW(LiveExplorer(testing::sim_config(), "oavi", options), std::invalid_argument);
+}
+
+TEST_F(LiveExplorerTest, AFrameNotLaterThanItsStreamsLastIsRejected) {
+  // Unset stamps (all 0) or a replayed message: tf2 holds one pose per stamp,
+  // so such a frame would go in at another frame's pose.
+  ASSERT_EQ(live_.human_view(sim_.human_view()).fate, FrameFate::kFused);
+  const FrameResult again = live_.human_view(sim_.human_view());
+  EXPECT_EQ(again.fate, FrameFate::kRejected);
+  EXPECT_NE(again.error.find("not later than the last human frame's (0 s)"), std::string::npos) << again.error;
+  EXPECT_EQ(live_.robot_frame(robot_at(0.0)).fate, FrameFate::kFused);  // the other stream keeps its own times
+  EXPECT_EQ(live_.robot_frame(robot_at(0.0)).fate, FrameFate::kRejected);
+  EXPECT_EQ(live_.robot_frame(robot_at(0.3)).fate, FrameFate::kFused);
+  EXPECT_EQ(live_.robot_frame(robot_at(0.2)).fate, FrameFate::kRejected);
+  EXPECT_EQ(counter(live_, "rejected"), 3);
+  EXPECT_EQ(counter(live_, "robot_fused"), 2);
+  live_.reset();
+  EXPECT_EQ(live_.human_view(sim_.human_view()).fate, FrameFate::kFused);  // time may start again
+}
+
+TEST_F(LiveExplorerTest, SaysWhatTheNextPlanWaitsFor) {
+  EXPECT_EQ(live_.waiting_for(), "no human view yet");
+  live_.human_view(sim_.human_view());
+  EXPECT_EQ(live_.waiting_for(), "no robot frame or odometry yet");
+  live_.odometry(0.0, sim_.state());
+  EXPECT_EQ(live_.waiting_for(), "");  // ready
+  ASSERT_TRUE(live_.plan_if_due());
+  EXPECT_EQ(live_.waiting_for(), "");  // the next planning time has not come
+  live_.odometry(1.0, live_.explorer().reference_state(1.0));
+  EXPECT_EQ(live_.waiting_for(), "the plan at t = 1.000 s waits for a robot frame");
+  live_.robot_frame(robot_at(0.5));
+  EXPECT_EQ(live_.waiting_for(),
+            "the plan at t = 1.000 s waits for the robot frames up to t = 0.900 s (the robot stream has reached t = 0.500 s)");
+  live_.robot_frame(robot_at(0.9));
+  EXPECT_EQ(live_.waiting_for(), "");
 }
 
 TEST_F(LiveExplorerTest, ResetForgetsInputsAndCounters) {
