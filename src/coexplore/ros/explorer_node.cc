@@ -259,7 +259,7 @@ class ExplorerNode {
     const std::string waiting = live_.waiting_for();
     ROS_WARN("coexplore_node: no plan for %.0f s: %s; received %ld images on %s (%u publishers), %ld on %s (%u "
              "publishers), %ld odometry messages on %s (%u publishers)",
-             idle_warning_, waiting.empty() ? "the next planning time has not come" : waiting.c_str(),
+             idle_warning_, waiting.empty() ? "a plan is ready" : waiting.c_str(),
              static_cast<long>(human_.images), human_.image_sub.getTopic().c_str(), human_.image_sub.getNumPublishers(),
              static_cast<long>(robot_.images), robot_.image_sub.getTopic().c_str(), robot_.image_sub.getNumPublishers(),
              static_cast<long>(odometry_messages_), odometry_.getTopic().c_str(), odometry_.getNumPublishers());

@@ -141,6 +141,7 @@ void LiveExplorer::frame_dropped(LiveStream stream, double t, DropReason reason)
 void LiveExplorer::odometry(double t, const RobotState& measured) {
   if (!std::isfinite(t)) return;
   odometry_seen_ = true;
+  if (!last_odometry_t_ || t > *last_odometry_t_) last_odometry_t_ = t;
   if (pending_ || !next_plan_t_ || t >= *next_plan_t_ - kTimeSlack) pending_ = Pending{t, measured};
 }
 
@@ -150,7 +151,11 @@ std::string LiveExplorer::waiting_for() const {
                              : fmt::format("no human view yet ({} robot frames wait for it)", deferred_.size());
   }
   if (!pending_) {
-    return odometry_seen_ || last_fused_ ? "" : "no robot frame or odometry yet";
+    if (!odometry_seen_ && !last_fused_) return "no robot frame or odometry yet";
+    const std::optional<double> reached = odometry_seen_ ? last_odometry_t_ : robot_handled_t_;
+    if (!next_plan_t_ || !reached) return "";
+    return fmt::format("the next plan is due at t = {:.3f} s ({} has reached t = {:.3f} s)", *next_plan_t_,
+                       odometry_seen_ ? "the odometry" : "the robot stream", *reached);
   }
   if (plan_ready()) return "";
   return robot_handled_t_ ? fmt::format("the plan at t = {:.3f} s waits for the robot frames up to t = {:.3f} s "
@@ -246,6 +251,7 @@ void LiveExplorer::reset() {
   last_stats_t_.reset();
   pending_.reset();
   odometry_seen_ = false;
+  last_odometry_t_.reset();
   last_fused_.reset();
   deferred_.clear();
   last_taken_t_[0].reset();

@@ -111,7 +111,7 @@ class LiveExplorer {
   /// True when a plan is pending.
   bool plan_pending() const { return pending_.has_value(); }
   /// What the next plan waits for, in words for a log line ("no human view
-  /// yet", ...), or "" when it waits only for its time to come.
+  /// yet", "the next plan is due at t = 2.000 s (...)"), or "" when it is ready.
   std::string waiting_for() const;
   /// True when a pending plan has its inputs: a human view, and (after the
   /// first plan) the robot stream handled up to one mapping period before it.
@@ -152,7 +152,7 @@ class LiveExplorer {
   Explorer explorer_;
   LiveOptions options_;
   Counters counters_;
-  std::optional<double> robot_handled_t_, next_plan_t_, last_stats_t_;
+  std::optional<double> robot_handled_t_, next_plan_t_, last_stats_t_, last_odometry_t_;
   std::optional<double> last_taken_t_[2];  // per LiveStream: the last frame fused or deferred
   // Rejects (counted, with the reason) a frame not later than the stream's last; else remembers its time.
   bool stamp_is_new(LiveStream stream, double t, FrameResult& r);

@@ -197,7 +197,7 @@ TEST_F(LiveExplorerTest, SaysWhatTheNextPlanWaitsFor) {
   live_.odometry(0.0, sim_.state());
   EXPECT_EQ(live_.waiting_for(), "");  // ready
   ASSERT_TRUE(live_.plan_if_due());
-  EXPECT_EQ(live_.waiting_for(), "");  // the next planning time has not come
+  EXPECT_EQ(live_.waiting_for(), "the next plan is due at t = 1.000 s (the odometry has reached t = 0.000 s)");
   live_.odometry(1.0, live_.explorer().reference_state(1.0));
   EXPECT_EQ(live_.waiting_for(), "the plan at t = 1.000 s waits for a robot frame");
   live_.robot_frame(robot_at(0.5));
@@ -229,6 +229,7 @@ TEST_F(LiveExplorerTest, WithoutOdometryTheRobotFramesDriveThePlans) {
     }
   }
   EXPECT_EQ(plans, 3);
+  EXPECT_EQ(live_.waiting_for(), "the next plan is due at t = 3.000 s (the robot stream has reached t = 2.500 s)");
   live_.odometry(2.6, sim_.state());  // odometry from now on: frames no longer plan
   live_.robot_frame(robot_at(3.0));
   EXPECT_FALSE(live_.plan_pending());

@@ -54,7 +54,7 @@ def read_camera(path):
 
 
 def read_sequence(folder, name):
-    """(events, camera): events are (t, kind, payload) for the images and poses of one sequence."""
+    """(events, camera): events are (t, kind, name, payload) for the images and poses of one sequence."""
     import numpy as np
     from PIL import Image
     cam = read_camera(os.path.join(folder, "camera.yaml"))
@@ -86,9 +86,16 @@ def publish(a):
     for name in ("human", "robot"):
         e, cams[name] = read_sequence(os.path.join(a.recording, name), name)
         events += e
-    # Stamp order; at equal stamps the human's first, and each image before or after its pose.
+    # Stamp order; at equal stamps the human's first, and each image before or
+    # after its pose. A late first human view goes after the robot's events up
+    # to human_delay (sent then, with its own stamp).
     rank = {"pose": 0, "image": 1} if a.tf == "before" else {"image": 0, "pose": 1}
-    events.sort(key=lambda e: (e[0], e[2] != "human", rank[e[1]]))
+    first_view = min(e[0] for e in events if e[2] == "human")
+
+    def order(e):
+        late = a.human_delay > 0 and e[2] == "human" and e[0] == first_view
+        return (a.human_delay, 2, rank[e[1]]) if late else (e[0], e[2] != "human", rank[e[1]])
+    events.sort(key=order)
 
     latch = {"human": True, "robot": False}
     depth_pub = {n: rospy.Publisher(ns + n + "/depth", Image, queue_size=200, latch=latch[n]) for n in latch}
@@ -113,11 +120,12 @@ def publish(a):
     base = rospy.Time.now() if a.stamps == "wall" else rospy.Time(0)
     start = time.monotonic()
     last_clock = None
-    for t, kind, name, payload in events:
-        delay = start + t / a.speed - time.monotonic()
+    for e in events:
+        t, kind, name, payload = e
+        delay = start + order(e)[0] / a.speed - time.monotonic()
         if delay > 0:
             time.sleep(delay)
-        stamp = base + rospy.Duration.from_sec(t)
+        stamp = base + rospy.Duration.from_sec(t) if a.stamps != "zero" else rospy.Time(0)
         if clock_pub and stamp != last_clock:
             clock_pub.publish(Clock(clock=stamp))
             last_clock = stamp
@@ -224,10 +232,10 @@ def wait_for_text(path, text, timeout):
     return False
 
 
-def robot_plan_times(recording, period):
-    """The robot frames' stamps that reach a planning time (the plans the node must make)."""
+def robot_plan_times(recording, period, first=None):
+    """The robot frames' stamps that reach a planning time (the plans the node must make), from `first` on."""
     times = [float(r[0]) for r in read_table(os.path.join(recording, "robot", "depth.txt"))]
-    plans, next_t = [], None
+    plans, next_t = [], first
     for t in times:
         if next_t is None or t >= next_t - 1e-6:
             plans.append(t)
@@ -254,6 +262,7 @@ def run_scenario(a, sc, work, env, check):
                "--camera-info", sc["camera_info"], "--expect-plans", str(len(plan_times)), "--out", results]
     pub_cmd += ["--clock"] if sc["clock"] else []
     pub_cmd += ["--slash-frames"] if sc["slash_frames"] else []
+    pub_cmd += ["--human-delay", str(sc["human_delay"])]
     core = node = pub = None
     with open(os.path.join(work, "roscore.log"), "w") as clog, open(node_log, "w") as nlog, \
             open(os.path.join(work, "publisher.log"), "w") as plog:
@@ -291,7 +300,12 @@ def run_scenario(a, sc, work, env, check):
     plans = r["plans"]
     t0 = r["base"]
     got = [round(p["t"] - t0, 6) for p in plans]
-    check(got == [round(t, 6) for t in plan_times], f"a plan at each planning time: {got}")
+    # The first plan comes with the first robot frame once the human view is
+    # in (a late view: with the newest robot frame that waited for it).
+    first_ok = bool(got) and (got[0] == round(plan_times[0], 6) if sc["human_delay"] == 0 else
+                              0 < got[0] <= sc["human_delay"] + 1e-6)
+    want = [round(t, 6) for t in robot_plan_times(a.recording, period, got[0] if got else None)]
+    check(first_ok and got == want, f"a plan at each planning time: {got}")
     check(all(p["poses"] > 1 and p["frame"] == "map" for p in plans), "each plan a Path in map")
     if len(plans) > 1:
         wall = (plans[-1]["wall"] - plans[0]["wall"]) / (len(plans) - 1)
@@ -303,8 +317,14 @@ def run_scenario(a, sc, work, env, check):
     n_human = len(read_table(os.path.join(a.recording, "human", "depth.txt")))
     check(live.get("robot_fused") == n_robot and live.get("human_fused") == n_human,
           f"every frame fused (robot {live.get('robot_fused')} of {n_robot}, human {live.get('human_fused')} of {n_human})")
-    for key in ("robot_dropped_no_pose", "human_dropped_no_pose", "rejected", "bad_messages", "plans_on_stale_map"):
+    for key in ("robot_dropped_no_pose", "human_dropped_no_pose", "rejected", "bad_messages", "plans_on_stale_map",
+                "robot_dropped_before_view"):
         check(live.get(key) == 0, f"{key} = {live.get(key)}")
+    # Without a delay, the robot's first frame may still overtake the human's
+    # view on its way (another topic, another connection): it waits too.
+    deferred = live.get("robot_deferred_to_first_view")
+    check(deferred is not None and (deferred > 0 or sc["human_delay"] == 0),
+          f"{deferred} robot frames waited for the first human view")
     bt = os.path.join(out_dir, "map.bt")
     if not os.path.exists(bt):
         check(False, "save_map wrote map.bt")
@@ -326,13 +346,14 @@ SCENARIOS = {
     # Node first, run as the binary; wall stamps in real time; 16UC1; TF after
     # each image; a bare camera_info (K only, no distortion model).
     "wall_time": dict(launch=False, ns="", node_first=True, stamps="wall", clock=False, use_sim_time=False,
-                      encoding="16UC1", tf="after", speed=1.0, camera_info="bare", slash_frames=False),
+                      encoding="16UC1", tf="after", speed=1.0, camera_info="bare", slash_frames=False, human_delay=0.0),
     # Publisher first, node through roslaunch (namespace coexplore); recording
     # stamps from 0 with /clock but use_sim_time unset; 32FC1 (NaN = no
-    # return); TF before each image, frame ids '/...'; 4x real time; no camera_info.
+    # return); TF before each image, frame ids '/...'; 4x real time; no
+    # camera_info; the first human view after the robot frames of 0.3 s.
     "recording_time": dict(launch=True, ns="coexplore", node_first=False, stamps="recording", clock=True,
                            use_sim_time=False, encoding="32FC1", tf="before", speed=4.0, camera_info="none",
-                           slash_frames=True),
+                           slash_frames=True, human_delay=0.3),
 }
 
 
@@ -342,13 +363,14 @@ def main():
         ap.add_argument("mode")
         ap.add_argument("--recording", required=True)
         ap.add_argument("--ns", default="")
-        ap.add_argument("--stamps", choices=("wall", "recording"), default="wall")
+        ap.add_argument("--stamps", choices=("wall", "recording", "zero"), default="wall")
         ap.add_argument("--clock", action="store_true")
         ap.add_argument("--encoding", choices=("16UC1", "32FC1"), default="16UC1")
         ap.add_argument("--tf", choices=("before", "after"), default="before")
         ap.add_argument("--speed", type=float, default=1.0)
         ap.add_argument("--camera-info", choices=("full", "bare", "none"), default="full")
         ap.add_argument("--slash-frames", action="store_true")
+        ap.add_argument("--human-delay", type=float, default=0.0)
         ap.add_argument("--expect-plans", type=int, required=True)
         ap.add_argument("--connect-timeout", type=float, default=30.0)
         ap.add_argument("--out", required=True)
@@ -363,6 +385,8 @@ def main():
     ap.add_argument("--planning-rate", type=float, default=1.0)
     ap.add_argument("--work", required=True)
     ap.add_argument("--only", help="run one scenario")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="change a scenario setting (to try one case by hand), e.g. speed=100")
     a = ap.parse_args()
     for key in ("node", "reference", "recording", "config"):
         setattr(a, key, os.path.abspath(getattr(a, key)))
@@ -378,7 +402,10 @@ def main():
     for name, sc in SCENARIOS.items():
         if a.only and name != a.only:
             continue
-        print(f"scenario {name}")
+        for kv in a.set:
+            key, value = kv.split("=", 1)
+            sc = dict(sc, **{key: type(sc[key])(value) if not isinstance(sc[key], bool) else value == "true"})
+        print(f"scenario {name} {sc}")
 
         def check(ok, what):
             print(("ok    " if ok else "FAIL  ") + what)
