@@ -79,6 +79,14 @@ file(REAL_PATH ${prefix} real_prefix)
 run("coexplore heatmap" ${prefix}/bin/coexplore heatmap --out ${WORK}/heatmap --python /bin/echo)
 expect_in("${run_out}" "${real_prefix}/share/coexplore/python/heatmap_figures.py" "coexplore heatmap")
 
+# The ROS package (COEXPLORE_ROS): roslaunch finds the installed node with
+# ROS_PACKAGE_PATH=<prefix>/share.
+if(EXISTS ${prefix}/share/coexplore/package.xml)
+  run("roslaunch's find_node" ${CMAKE_COMMAND} -E env ROS_PACKAGE_PATH=${prefix}/share /usr/bin/python3 -c
+      "import rospkg, roslib.packages\nprint(roslib.packages.find_node('coexplore', 'coexplore_node', rospkg.RosPack()))")
+  expect_in("${run_out}" "/share/coexplore/lib/coexplore_node" "the installed coexplore_node")
+endif()
+
 set(configure_args -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
                    -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)
 if(CXX)

@@ -56,6 +56,11 @@ endforeach()
 install(TARGETS coexplore_node coexplore_sim_node RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/coexplore)
 install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/coexplore)
 install(DIRECTORY launch config rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/coexplore)
+# roslaunch and rosrun look for a package's nodes below its folder (or in a
+# catkin workspace, which this is not): share/coexplore/lib points at them.
+file(RELATIVE_PATH COEXPLORE_ROS_LIB_LINK /p/${CMAKE_INSTALL_DATADIR}/coexplore /p/${CMAKE_INSTALL_LIBDIR}/coexplore)
+install(CODE "file(CREATE_LINK ${COEXPLORE_ROS_LIB_LINK}
+                   \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/coexplore/lib SYMBOLIC)")
 
 if(COEXPLORE_BUILD_TESTS)
   add_executable(coexplore_ros_test test/conversions_test.cc test/live_explorer_test.cc test/lockstep_sim_test.cc
