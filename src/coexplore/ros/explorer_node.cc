@@ -191,6 +191,11 @@ class ExplorerNode {
              image.header.frame_id.c_str(), f.world_from_camera.translation().x(), f.world_from_camera.translation().y(),
              f.world_from_camera.translation().z(), k.fx, depths.size(), f.depth.depth.size(),
              depths.empty() ? 0.0 : depths[depths.size() / 2], f.camera.max_range());
+    if (!depths.empty() && depths[depths.size() / 2] > f.camera.max_range() && image.encoding != "32FC1") {
+      ROS_WARN("coexplore_node: most of the first %s frame's returns lie beyond its max range: is ~depth_scale (%g m "
+               "per unit) the image's unit? (TUM's PNGs: 0.0002)",
+               s.name.c_str(), depth_scale_);
+    }
     s.described = true;
   }
 
@@ -258,11 +263,30 @@ class ExplorerNode {
     }
     const std::string waiting = live_.waiting_for();
     ROS_WARN("coexplore_node: no plan for %.0f s: %s; received %ld images on %s (%u publishers), %ld on %s (%u "
-             "publishers), %ld odometry messages on %s (%u publishers)",
+             "publishers), %ld odometry messages on %s (%u publishers)%s",
              idle_warning_, waiting.empty() ? "a plan is ready" : waiting.c_str(),
              static_cast<long>(human_.images), human_.image_sub.getTopic().c_str(), human_.image_sub.getNumPublishers(),
              static_cast<long>(robot_.images), robot_.image_sub.getTopic().c_str(), robot_.image_sub.getNumPublishers(),
-             static_cast<long>(odometry_messages_), odometry_.getTopic().c_str(), odometry_.getNumPublishers());
+             static_cast<long>(odometry_messages_), odometry_.getTopic().c_str(), odometry_.getNumPublishers(),
+             elsewhere().c_str());
+  }
+
+  // "; <topic> is published, ..." for the image topics published in another
+  // namespace than the node's while its own have no publisher.
+  std::string elsewhere() const {
+    ros::master::V_TopicInfo topics;
+    if (!ros::master::getTopics(topics)) return "";
+    std::vector<std::string> names;
+    for (const auto& t : topics) names.push_back(t.name);
+    std::string out;
+    for (const CameraStream* s : {&human_, &robot_}) {
+      if (s->image_sub.getNumPublishers() > 0) continue;
+      for (const std::string& t : similar_topics(names, s->image_sub.getTopic(), s->name + "/depth")) {
+        out += fmt::format("; {} is published: remap it to {} or start the node in its namespace", t,
+                           s->image_sub.getTopic());
+      }
+    }
+    return out;
   }
 
   void try_plan(bool force) {

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "coexplore/experiments/replay.h"
 
@@ -30,5 +31,17 @@ inline ReplayConfig replay_config_param(const ros::NodeHandle& pnh) {
 
 /// The engine's config from the file named by ~config.
 inline ExplorerConfig config_param(const ros::NodeHandle& pnh) { return replay_config_param(pnh).engine; }
+
+/// The topics of `published` named `tail` in another namespace than `ours`
+/// (whose name ends in "/" + tail): where a publisher that missed the node's
+/// namespace sends.
+inline std::vector<std::string> similar_topics(const std::vector<std::string>& published, const std::string& ours,
+                                               const std::string& tail) {
+  std::vector<std::string> out;
+  for (const std::string& t : published) {
+    if (t != ours && t.size() > tail.size() && t.ends_with(tail) && t[t.size() - tail.size() - 1] == '/') out.push_back(t);
+  }
+  return out;
+}
 
 }  // namespace coexplore::ros1

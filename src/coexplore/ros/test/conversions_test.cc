@@ -11,6 +11,7 @@
 
 #include "coexplore/ros/camera_info_buffer.h"
 #include "coexplore/ros/lockstep_sim.h"
+#include "coexplore/ros/node_params.h"
 #include "coexplore/ros/test/ros_test_util.h"
 #include "coexplore/sensor/frames.h"
 
@@ -169,6 +170,14 @@ TEST(FrameIds, Tf2NamesHaveNoLeadingSlash) {
   ASSERT_TRUE(tf.setTransform(t, "test"));
   EXPECT_FALSE(transform_at(tf, "map", "/cam", stamp(1.0)));
   EXPECT_TRUE(transform_at(tf, tf2_frame_id("/map"), tf2_frame_id("/cam"), stamp(1.0)));
+}
+
+TEST(SimilarTopics, TheSameTailInAnotherNamespace) {
+  const std::vector<std::string> published = {"/human/depth", "/coexplore/human/depth", "/a/b/human/depth",
+                                              "/xhuman/depth", "/human/depth/x", "/robot/depth"};
+  EXPECT_EQ(similar_topics(published, "/coexplore/human/depth", "human/depth"),
+            (std::vector<std::string>{"/human/depth", "/a/b/human/depth"}));
+  EXPECT_TRUE(similar_topics({"/robot/depth"}, "/robot/depth", "robot/depth").empty());
 }
 
 TEST(CameraInfoBuffer, FindsTheImagesOwnOrTheNewestAndKeepsABoundedNumber) {
