@@ -16,6 +16,12 @@ COEXPLORE_ROS=${COEXPLORE_ROS:-OFF}
 if [ "$COEXPLORE_ROS" = ON ]; then
   PACKAGES+=(libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libtrajectory-msgs-dev libvisualization-msgs-dev
     libstd-srvs-dev libtf2-ros-dev librosbag-storage-dev python3-roslaunch)
+  # What a script driving the node uses (and ros_recorded_sequence): roscore and
+  # the command-line tools (ros-core), rosrun (rosbash), rospy and the Python
+  # messages: 36 packages more, 2.3 MB.
+  PACKAGES+=(ros-core rosbash python3-rospy python3-rostest python3-rostopic python3-rosbag python3-tf2-ros
+    python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-std-srvs python3-trajectory-msgs
+    python3-visualization-msgs python3-tf2-msgs python3-pil)
 fi
 
 missing=()
