@@ -22,11 +22,11 @@ import argparse
 import json
 import os
 import shutil
-import signal
-import socket
 import subprocess
 import sys
 import time
+
+from ros_processes import kill, ros_env, start_master, stop_on_signals
 
 # The saved map is the engine's grid written as OctoMap cells; OctoMap's own
 # insert may put a ray past a cell edge the other way (its float rounding), as
@@ -178,50 +178,6 @@ def publish(a):
 # ---------------------------------------------------------------------------
 # The driver.
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def kill(proc, name):
-    """SIGINT to the process group, then SIGKILL if it does not go in 10 s."""
-    if proc is None or proc.poll() is not None:
-        return
-    for sig, wait in ((signal.SIGINT, 10), (signal.SIGKILL, 5)):
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(timeout=wait)
-            return
-        except subprocess.TimeoutExpired:
-            print(f"{name} did not stop on signal {sig}", file=sys.stderr)
-
-
-def start_roscore(env, log):
-    """`roscore -p PORT` on a free port (a few tries: another run may take the port first)."""
-    import xmlrpc.client
-    for _ in range(5):
-        port = free_port()
-        uri = f"http://127.0.0.1:{port}"
-        proc = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=log, stderr=subprocess.STDOUT,
-                                start_new_session=True)
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline and proc.poll() is None:
-            try:
-                code, _, uri_of = xmlrpc.client.ServerProxy(uri).lookupNode("/test", "/rosout")
-                if code == 1:  # roscore is up once its rosout node is
-                    env["ROS_MASTER_URI"] = uri
-                    return proc
-            except OSError:
-                pass
-            time.sleep(0.2)
-        kill(proc, "roscore")
-    raise RuntimeError("could not start roscore")
-
-
 def wait_for_text(path, text, timeout):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -267,7 +223,7 @@ def run_scenario(a, sc, work, env, check):
     with open(os.path.join(work, "roscore.log"), "w") as clog, open(node_log, "w") as nlog, \
             open(os.path.join(work, "publisher.log"), "w") as plog:
         try:
-            core = start_roscore(env, clog)
+            core = start_master(env, clog, roscore=True)
             if sc["use_sim_time"]:
                 subprocess.run(["rosparam", "set", "/use_sim_time", "true"], env=env, check=True, timeout=30)
             start_node = lambda: subprocess.Popen(node_cmd, env=env, stdout=nlog, stderr=subprocess.STDOUT,
@@ -393,11 +349,7 @@ def main():
     work = os.path.abspath(a.work)
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    env = dict(os.environ)
-    env.update({"ROS_PACKAGE_PATH": os.path.abspath(a.package_path), "ROS_HOME": os.path.join(work, "ros_home"),
-                "ROS_LOG_DIR": os.path.join(work, "log"), "ROS_IP": "127.0.0.1",
-                "PATH": "/usr/bin:" + env.get("PATH", ""), "PYTHONUNBUFFERED": "1"})
-    env.pop("ROS_HOSTNAME", None)
+    env = ros_env(work, a.package_path)
     failures = []
     for name, sc in SCENARIOS.items():
         if a.only and name != a.only:
@@ -418,11 +370,6 @@ def main():
     return 1 if failures else 0
 
 
-def terminated(signum, _frame):
-    raise SystemExit(f"stopped by signal {signum}")
-
-
 if __name__ == "__main__":
-    signal.signal(signal.SIGTERM, terminated)
-    signal.signal(signal.SIGINT, terminated)
+    stop_on_signals()
     sys.exit(main())

@@ -16,15 +16,14 @@ import json
 import math
 import os
 import shutil
-import signal
-import socket
 import struct
 import subprocess
 import sys
 import time
-import xmlrpc.client
 
 import yaml
+
+from ros_processes import kill, ros_env, start_master, stop_on_signals
 
 # The nodes decode the simulator's images as the engine reads its own frames,
 # but the trial hands the engine world-frame points without an image: the two
@@ -34,47 +33,6 @@ import yaml
 # agree to rounding; the entropies within a small fraction.
 POSITION_TOLERANCE_M = 1e-4
 ENTROPY_RELATIVE_TOLERANCE = 5e-3
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def kill(proc, name):
-    """SIGINT to the process group, then SIGKILL if it does not go in 15 s."""
-    if proc is None or proc.poll() is not None:
-        return
-    for sig, wait in ((signal.SIGINT, 15), (signal.SIGKILL, 5)):
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(timeout=wait)
-            return
-        except subprocess.TimeoutExpired:
-            print(f"{name} did not stop on signal {sig}", file=sys.stderr)
-
-
-def start_master(env, log):
-    """rosmaster on a free port; a few tries in case another run took the port first."""
-    for _ in range(5):
-        port = free_port()
-        uri = f"http://127.0.0.1:{port}"
-        proc = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env, stdout=log,
-                                stderr=subprocess.STDOUT, start_new_session=True)
-        deadline = time.monotonic() + 20
-        while time.monotonic() < deadline and proc.poll() is None:
-            try:
-                xmlrpc.client.ServerProxy(uri).getSystemState("/test")
-                env["ROS_MASTER_URI"] = uri
-                return proc
-            except OSError:
-                time.sleep(0.2)
-        kill(proc, "rosmaster")
-    raise RuntimeError("could not start a ROS master")
 
 
 def read_ply(path):
@@ -120,11 +78,7 @@ def main():
     work = os.path.abspath(a.work)
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    env = dict(os.environ)
-    env.update({"ROS_PACKAGE_PATH": os.path.abspath(a.package_path), "ROS_HOME": os.path.join(work, "ros_home"),
-                "ROS_LOG_DIR": os.path.join(work, "log"), "ROS_IP": "127.0.0.1",
-                "PATH": "/usr/bin:" + env.get("PATH", "")})
-    env.pop("ROS_HOSTNAME", None)
+    env = ros_env(work, a.package_path)
     ros_out = os.path.join(work, "ros")
     failures = []
 
@@ -200,12 +154,6 @@ def main():
     return 1 if failures else 0
 
 
-def terminated(signum, _frame):
-    # ctest's timeout or a Ctrl-C: unwind, so that the finally clause kills the master and the nodes.
-    raise SystemExit(f"stopped by signal {signum}")
-
-
 if __name__ == "__main__":
-    signal.signal(signal.SIGTERM, terminated)
-    signal.signal(signal.SIGINT, terminated)
+    stop_on_signals()
     sys.exit(main())
