@@ -36,7 +36,7 @@ struct CameraStream {
   ros::CallbackQueue info_queue;
   CameraInfoBuffer infos;
   int64_t images = 0;
-  bool warned_pose = false, warned_stamps = false, warned_no_info = false, described = false, told_deferred = false;
+  bool warned_pose = false, stamps_differ = false, warned_no_info = false, described = false, told_deferred = false;
 };
 
 // The LiveExplorer of the ~config file (as `coexplore replay` reads it) and ~objective.
@@ -123,16 +123,16 @@ class ExplorerNode {
   DepthCamera camera_for(CameraStream& s, const ros::Time& stamp, ros::WallTime deadline, const DepthCamera& configured) {
     for (;;) {
       if (const auto info = s.infos.at(stamp)) return camera_from_info(*info, configured);
-      const bool may_come = s.infos.empty() ? s.info_sub.getNumPublishers() > 0 : !s.warned_stamps;
+      const bool may_come = s.infos.empty() ? s.info_sub.getNumPublishers() > 0 : !s.stamps_differ;
       if (!may_come || ros::WallTime::now() >= deadline || !ros::ok()) break;
       s.info_queue.callAvailable(ros::WallDuration(0.002));
     }
     if (const auto latest = s.infos.latest()) {
-      if (!s.warned_stamps) {
+      if (!s.stamps_differ) {
         ROS_WARN("coexplore_node: no camera_info stamped %.6f s as the %s image: using the newest one (stamped "
                  "%.6f s) for this and later images whose own has not come",
                  seconds(stamp), s.name.c_str(), seconds(latest->header.stamp));
-        s.warned_stamps = true;
+        s.stamps_differ = true;
       }
       return camera_from_info(*latest, configured);
     }

@@ -151,7 +151,9 @@ def publish(a):
         depth_pub[name].publish(img)
         if name in info_pub:
             info = CameraInfo()
-            info.header = img.header
+            info.header.frame_id = img.header.frame_id
+            # "late": stamped apart from the image, as by a second call of rospy.Time.now().
+            info.header.stamp = stamp + rospy.Duration(0, 1000000) if a.camera_info == "late" else stamp
             info.width, info.height = img.width, img.height
             info.K = [cam["fx"], 0, cam["cx"], 0, cam["fy"], cam["cy"], 0, 0, 1]
             if a.camera_info == "full":
@@ -253,6 +255,11 @@ def run_scenario(a, sc, work, env, check):
         check(False, "the publisher wrote its results")
         return
     r = json.load(open(results))
+    # What the node says about what it was sent.
+    log = open(node_log, errors="replace").read()
+    said = {"late": "no camera_info stamped", "none": "using the configured robot camera"}.get(sc["camera_info"])
+    check(said is None or said in log, f"the node says '{said}'")
+    check("first robot frame: 48x28 " + sc["encoding"] in log, "the node describes the first robot frame")
     plans = r["plans"]
     t0 = r["base"]
     got = [round(p["t"] - t0, 6) for p in plans]
@@ -300,9 +307,10 @@ def run_scenario(a, sc, work, env, check):
 # What each scenario varies (the rest as the first).
 SCENARIOS = {
     # Node first, run as the binary; wall stamps in real time; 16UC1; TF after
-    # each image; a bare camera_info (K only, no distortion model).
+    # each image; a bare camera_info (K only, no distortion model) stamped 1 ms
+    # after its image.
     "wall_time": dict(launch=False, ns="", node_first=True, stamps="wall", clock=False, use_sim_time=False,
-                      encoding="16UC1", tf="after", speed=1.0, camera_info="bare", slash_frames=False, human_delay=0.0),
+                      encoding="16UC1", tf="after", speed=1.0, camera_info="late", slash_frames=False, human_delay=0.0),
     # Publisher first, node through roslaunch (namespace coexplore); recording
     # stamps from 0 with /clock but use_sim_time unset; 32FC1 (NaN = no
     # return); TF before each image, frame ids '/...'; 4x real time; no
@@ -324,7 +332,7 @@ def main():
         ap.add_argument("--encoding", choices=("16UC1", "32FC1"), default="16UC1")
         ap.add_argument("--tf", choices=("before", "after"), default="before")
         ap.add_argument("--speed", type=float, default=1.0)
-        ap.add_argument("--camera-info", choices=("full", "bare", "none"), default="full")
+        ap.add_argument("--camera-info", choices=("full", "bare", "late", "none"), default="full")
         ap.add_argument("--slash-frames", action="store_true")
         ap.add_argument("--human-delay", type=float, default=0.0)
         ap.add_argument("--expect-plans", type=int, required=True)
