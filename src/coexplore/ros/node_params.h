@@ -2,6 +2,7 @@
 // Private parameters of the two nodes: a wrong type is an error, never a default.
 #include <ros/node_handle.h>
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,10 +24,12 @@ T param(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) 
 
 /// The file named by ~config (required), read as `coexplore replay` reads
 /// it: the engine's sections, and `replay` (whose objective is the default).
+/// A relative path is the node's working folder's (roslaunch's: ROS_HOME);
+/// errors name the absolute path.
 inline ReplayConfig replay_config_param(const ros::NodeHandle& pnh) {
   const std::string path = param<std::string>(pnh, "config", "");
   if (path.empty()) throw std::invalid_argument(pnh.resolveName("config") + " is not set (the YAML config file)");
-  return load_replay_config(path);
+  return load_replay_config(std::filesystem::absolute(path));
 }
 
 /// The engine's config from the file named by ~config.

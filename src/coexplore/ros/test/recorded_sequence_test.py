@@ -231,10 +231,12 @@ def run_scenario(a, sc, work, env, check):
             start_node = lambda: subprocess.Popen(node_cmd, env=env, stdout=nlog, stderr=subprocess.STDOUT,
                                                   start_new_session=True, cwd=work)
             if sc["node_first"]:
-                # A config the node cannot read: exit 1 and say why.
-                bad = subprocess.run([a.node, "__name:=bad_config", "_config:=" + os.path.join(work, "missing.yaml")], env=env,
+                # A config the node cannot read: exit 1 and say why (a relative
+                # path names the folder it was looked for in).
+                bad = subprocess.run([a.node, "__name:=bad_config", "_config:=missing.yaml"], env=env, cwd=work,
                                      capture_output=True, text=True, timeout=60)
-                check(bad.returncode == 1 and "missing.yaml" in bad.stdout + bad.stderr,
+                where = os.path.join(os.path.realpath(work), "missing.yaml")
+                check(bad.returncode == 1 and where in bad.stdout + bad.stderr,
                       f"a missing config: exit 1 and the file named ({bad.returncode}: {(bad.stdout + bad.stderr).strip()[-200:]})")
                 node = start_node()
                 # With nothing arriving, the node says what it waits for.
