@@ -56,6 +56,11 @@ endforeach()
 install(TARGETS coexplore_node coexplore_sim_node RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/coexplore)
 install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/coexplore)
 install(DIRECTORY launch config rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/coexplore)
+# roslaunch and rosrun look for a package's nodes below its folder (or in a
+# catkin workspace, which this is not): share/coexplore/lib points at them.
+file(RELATIVE_PATH COEXPLORE_ROS_LIB_LINK /p/${CMAKE_INSTALL_DATADIR}/coexplore /p/${CMAKE_INSTALL_LIBDIR}/coexplore)
+install(CODE "file(CREATE_LINK ${COEXPLORE_ROS_LIB_LINK}
+                   \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/coexplore/lib SYMBOLIC)")
 
 if(COEXPLORE_BUILD_TESTS)
   add_executable(coexplore_ros_test test/conversions_test.cc test/live_explorer_test.cc test/lockstep_sim_test.cc
@@ -79,4 +84,16 @@ if(COEXPLORE_BUILD_TESTS)
                    --package-path ${PROJECT_BINARY_DIR}/ros_package --cli $<TARGET_FILE:coexplore_cli>
                    --work ${CMAKE_CURRENT_BINARY_DIR}/sim_in_the_loop)
   set_tests_properties(ros_sim_in_the_loop PROPERTIES LABELS ros TIMEOUT 900)
+  # A recorded sequence played to coexplore_node by a rospy script under
+  # roscore on a free port; the saved map against OctoMap fed the same frames.
+  add_executable(coexplore_octomap_reference test/octomap_reference.cc)
+  target_compile_options(coexplore_octomap_reference PRIVATE -Wall -Wextra)
+  target_link_libraries(coexplore_octomap_reference PRIVATE coexplore_experiments coexplore_octomap)
+  set(recording ${PROJECT_SOURCE_DIR}/examples/recorded_trial/recording)
+  add_test(NAME ros_recorded_sequence
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/recorded_sequence_test.py
+                   --node $<TARGET_FILE:coexplore_node> --reference $<TARGET_FILE:coexplore_octomap_reference>
+                   --package-path ${PROJECT_BINARY_DIR}/ros_package --recording ${recording}
+                   --config ${recording}/config.yaml --work ${CMAKE_CURRENT_BINARY_DIR}/recorded_sequence)
+  set_tests_properties(ros_recorded_sequence PROPERTIES LABELS ros TIMEOUT 600)
 endif()
