@@ -9,8 +9,12 @@ PACKAGES=(build-essential cmake pkg-config
   libspdlog-dev libfmt-dev nlohmann-json3-dev liboctomap-dev libassimp-dev
   libstb-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-yaml
   pybind11-dev python3-dev python3-pytest python3-numpy
-  python3-mypy  # the Python tests type-check scripts against the stub (test_typing.py)
-  clang-16 libclang-rt-16-dev)  # the fuzz targets (scripts/fuzz.sh): libFuzzer, ASan, UBSan
+  python3-mypy)  # the Python tests type-check scripts against the stub (test_typing.py)
+# The fuzz targets (scripts/fuzz.sh: libFuzzer, ASan, UBSan), only when the
+# sanitizer stages run (COEXPLORE_SANITIZE_CHECKS=ON bash scripts/test.sh).
+if [ "${COEXPLORE_SANITIZE_CHECKS:-OFF}" = ON ]; then
+  PACKAGES+=(clang-16 libclang-rt-16-dev)
+fi
 # The ROS 1 layer (src/coexplore/ros), only when COEXPLORE_ROS=ON (scripts/test.sh
 # sets it): Debian 12's own ROS 1 packages, about 120 with their dependencies.
 COEXPLORE_ROS=${COEXPLORE_ROS:-OFF}
