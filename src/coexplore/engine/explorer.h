@@ -113,8 +113,8 @@ class Explorer {
                               const DepthCamera& camera);
 
   /// Chooses the next motion from `state` at time t (METHOD.md §8) and commits
-  /// to it. Requires a human view first; `state` must be finite and inside the
-  /// map. Pass reference_state(t) while flying a plan: it carries the
+  /// to it. Requires a human view first; `state` must be finite, inside the
+  /// map and within the start-state bound (PrimitiveLibrary::check_start). Pass reference_state(t) while flying a plan: it carries the
   /// accelerations the next primitive starts from. Replan within the chosen
   /// primitive's duration: only that much of the motion was checked.
   Plan plan(double t, const RobotState& state);

@@ -149,9 +149,15 @@ std::vector<double> MotionPrimitive::sample_times(double max_spacing) const {
   if (!(max_spacing > 0.0) || !std::isfinite(max_spacing))
     throw std::invalid_argument(fmt::format("sample spacing must be positive, got {}", max_spacing));
   const double length = speed_bound() * duration_;
-  const int n = std::max(1, static_cast<int>(std::ceil(length / max_spacing)));
+  // Counted in double: the int of a huge speed's count would overflow.
+  const double count = std::max(1.0, std::ceil(length / max_spacing));
+  if (!(count <= static_cast<double>(kMaxPrimitiveSamples)))
+    throw std::invalid_argument(fmt::format("{}: a path of {:g} m at most {:g} m apart needs {:g} samples, more "
+                                            "than {}",
+                                            describe(), length, max_spacing, count, kMaxPrimitiveSamples));
+  const size_t n = static_cast<size_t>(count);
   std::vector<double> times(n + 1);
-  for (int k = 0; k <= n; ++k) times[k] = duration_ * k / n;
+  for (size_t k = 0; k <= n; ++k) times[k] = duration_ * static_cast<double>(k) / static_cast<double>(n);
   times[n] = duration_;
   return times;
 }

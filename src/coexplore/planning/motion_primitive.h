@@ -5,12 +5,17 @@
 // a short C1 blend so that velocity and acceleration stay continuous.
 
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include "coexplore/planning/robot_state.h"
 
 namespace coexplore {
+
+/// The most collision samples one primitive is sampled at (sample_times):
+/// far above what the start-state bound allows (kStartStateFactor).
+inline constexpr size_t kMaxPrimitiveSamples = 1'000'000;
 
 /// What a primitive is for: the forward library, or one of the fallbacks.
 enum class PrimitiveKind { kForward, kTurnInPlace, kHover };
@@ -65,7 +70,8 @@ class MotionPrimitive {
   double speed_bound() const;
   /// Positions at uniform times 0 = t_0 < ... < t_n = T with consecutive
   /// samples at most `max_spacing` apart (using speed_bound()); at least two.
-  /// Throws std::invalid_argument for a non-positive spacing.
+  /// Throws std::invalid_argument for a non-positive spacing, or when that
+  /// needs more than kMaxPrimitiveSamples samples.
   std::vector<Eigen::Vector3d> sample_positions(double max_spacing) const;
   /// The sample times sample_positions(max_spacing) uses.
   std::vector<double> sample_times(double max_spacing) const;

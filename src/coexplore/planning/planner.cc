@@ -75,6 +75,7 @@ PlanResult Planner::plan(const OccupancyGrid& map, const RobotState& state,
                          const Objective& objective) const {
   const auto t0 = std::chrono::steady_clock::now();
   if (!state.finite()) throw std::invalid_argument("planner: robot state must be finite");
+  library_.check_start(state);  // bounds the collision samples, which grow with the speed
   if (!(map.geometry() == checker_.geometry()))
     throw std::invalid_argument("planner: the map's geometry differs from the planner's");
   checker_.validate_start(map, state.position);

@@ -106,7 +106,8 @@ class Planner {
   /// second makes the robot rock left-right in front of a wall for ever), at
   /// rest the higher-scoring one (ties: left), else hover if it is feasible,
   /// else hover flagged kNoSafeMotion. Throws std::invalid_argument for a
-  /// non-finite state, a start outside the map or in an occupied cell, or a map
+  /// non-finite state, one beyond the start-state bound
+  /// (PrimitiveLibrary::check_start), a start outside the map or in an occupied cell, or a map
   /// of another geometry; std::runtime_error if the objective returns a
   /// non-finite score.
   PlanResult plan(const OccupancyGrid& map, const RobotState& state, const Objective& objective) const;

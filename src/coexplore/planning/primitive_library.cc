@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -74,6 +75,40 @@ void PrimitiveLibraryConfig::validate() const {
   if (!(blend_time >= 0.0) || !(blend_time <= duration))
     throw std::invalid_argument(fmt::format(
         "primitives.blend_time must be in [0, duration={}], got {}", duration, blend_time));
+}
+
+double PrimitiveLibraryConfig::max_speed() const {
+  double v = v_max;
+  for (double vz : vertical_speeds) v = std::max(v, std::fabs(vz));
+  return v;
+}
+
+double PrimitiveLibraryConfig::max_yaw_rate() const {
+  double w = turn_yaw_rate;
+  for (double r : yaw_rates) w = std::max(w, std::fabs(r));
+  return w;
+}
+
+void PrimitiveLibrary::check_start(const RobotState& s) const {
+  const double tau = config_.blend_time, v = config_.max_speed(), w = config_.max_yaw_rate();
+  const std::string speed = fmt::format("speed {:g} m/s", v), turn = fmt::format("yaw rate {:g} rad/s", w);
+  auto check = [&](double value, double bound, const char* name, const char* unit, const std::string& of) {
+    if (!(std::fabs(value) <= bound)) {
+      throw std::invalid_argument(fmt::format("planner: start state {} = {:g} {} exceeds the bound {:g} {} ({:g} x "
+                                              "the primitive library's fastest {}; DECISIONS.md, Start-state bound)",
+                                              name, value, unit, bound, unit, kStartStateFactor, of));
+    }
+  };
+  check(s.v_x, kStartStateFactor * v, "v_x", "m/s", speed);
+  check(s.v_z, kStartStateFactor * v, "v_z", "m/s", speed);
+  check(s.yaw_rate, kStartStateFactor * w, "yaw_rate", "rad/s", turn);
+  // An acceleration acts only within a blend: bounded by the speed it adds there.
+  if (tau > 0.0) {
+    const std::string per = fmt::format(" per blend_time {:g} s", tau);
+    check(s.a_x, kStartStateFactor * v / tau, "a_x", "m/s^2", speed + per);
+    check(s.a_z, kStartStateFactor * v / tau, "a_z", "m/s^2", speed + per);
+    check(s.yaw_accel, kStartStateFactor * w / tau, "yaw_accel", "rad/s^2", turn + per);
+  }
 }
 
 PrimitiveLibrary::PrimitiveLibrary(PrimitiveLibraryConfig config) : config_(std::move(config)) {

@@ -10,6 +10,11 @@
 
 namespace coexplore {
 
+/// How many times the library's fastest commands a start state may move at
+/// (DECISIONS.md, "Start-state bound"): a flown reference stays within about
+/// twice them, and the collision samples grow with the start's speed.
+inline constexpr double kStartStateFactor = 10.0;
+
 /// Parameters of the primitive library.
 struct PrimitiveLibraryConfig {
   double v_max = 0.75;                                   ///< m/s, forward speed of every forward primitive
@@ -29,6 +34,10 @@ struct PrimitiveLibraryConfig {
   /// A preset by name: "paper_sim" or "paper_hw"; throws std::invalid_argument otherwise.
   static PrimitiveLibraryConfig Preset(const std::string& name);
 
+  /// The fastest linear speed a command reaches: max(v_max, |vertical_speeds|) (m/s).
+  double max_speed() const;
+  /// The fastest yaw rate a command reaches: max(turn_yaw_rate, |yaw_rates|) (rad/s).
+  double max_yaw_rate() const;
   /// Number of forward primitives (yaw rates x vertical speeds).
   size_t num_forward() const { return yaw_rates.size() * vertical_speeds.size(); }
   /// Throws std::invalid_argument naming the bad value: no forward primitive
@@ -44,6 +53,12 @@ class PrimitiveLibrary {
   explicit PrimitiveLibrary(PrimitiveLibraryConfig config);
 
   const PrimitiveLibraryConfig& config() const { return config_; }
+
+  /// Throws std::invalid_argument naming the member and its value unless
+  /// |v_x| and |v_z| are within kStartStateFactor x max_speed(), |yaw_rate|
+  /// within kStartStateFactor x max_yaw_rate(), and the speed each
+  /// acceleration adds over a blend (|a| x blend_time) within the same bound.
+  void check_start(const RobotState& start) const;
 
   /// The forward primitives, index = i_vz * |yaw_rates| + i_yaw (the yaw
   /// rate varies fastest, both in the order the config gives them).

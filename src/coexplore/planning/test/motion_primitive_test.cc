@@ -136,6 +136,26 @@ TEST(MotionPrimitive, SamplesAreCloseEnoughAndSpanThePrimitive) {
   EXPECT_THROW(lib.hover(s).sample_positions(0.0), std::invalid_argument);
 }
 
+// The sample count is computed in floating point and bounded: a speed that
+// would need more than kMaxPrimitiveSamples samples (or an int beyond 2^31)
+// is refused instead of overflowing or exhausting memory.
+TEST(MotionPrimitive, SampleCountIsBounded) {
+  const RobotState rest = RobotState::At({0, 0, 0}, 0.0);
+  const double limit = static_cast<double>(kMaxPrimitiveSamples);
+  // At rest with no blend the speed bound is the command: ceil(v * 1 s / 1 m) samples.
+  EXPECT_EQ(MotionPrimitive(rest, {limit, 0, 0}, 1.0, 0.0).sample_times(1.0).size(), kMaxPrimitiveSamples + 1);
+  EXPECT_THROW(MotionPrimitive(rest, {limit + 0.5, 0, 0}, 1.0, 0.0).sample_times(1.0), std::invalid_argument);
+  RobotState fast = rest;
+  fast.v_z = 1e300;  // far past 2^31 samples
+  const MotionPrimitive p(fast, {0.75, 0.0, 0.0}, 2.0, 0.5);
+  try {
+    p.sample_positions(0.15);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("samples"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MotionPrimitive, ChainedPrimitivesAreAccelerationContinuous) {
   const PrimitiveLibrary lib(PrimitiveLibraryConfig::PaperSim());
   RobotState s = RobotState::At({0, 0, 2}, 0.0);

@@ -270,6 +270,45 @@ TEST_F(PlannerTest, BadInputsThrow) {
   EXPECT_THROW(planner.plan(g, RobotState::At({4, 4, 1.5}, 0), nan_obj), std::runtime_error);
 }
 
+// A start state moving faster than kStartStateFactor times the library's
+// fastest commands (or accelerating past that speed within a blend) is refused,
+// naming the member and its value; one at the bound plans.
+TEST_F(PlannerTest, RefusesAStartBeyondTheSpeedBound) {
+  const Planner planner(geo, cfg);
+  const UnknownCountObjective obj;
+  const double v = kStartStateFactor * 0.75, w = kStartStateFactor * 0.25, tau = cfg.primitives.blend_time;
+  struct Case {
+    double RobotState::*member;
+    double bound;
+    const char* name;
+  };
+  for (const Case& c : {Case{&RobotState::v_x, v, "v_x"}, Case{&RobotState::v_z, v, "v_z"},
+                        Case{&RobotState::yaw_rate, w, "yaw_rate"}, Case{&RobotState::a_x, v / tau, "a_x"},
+                        Case{&RobotState::a_z, v / tau, "a_z"}, Case{&RobotState::yaw_accel, w / tau, "yaw_accel"}}) {
+    for (double sign : {1.0, -1.0}) {
+      RobotState s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
+      s.*c.member = sign * c.bound;
+      EXPECT_NO_THROW(planner.plan(g, s, obj)) << c.name << " " << s.*c.member;
+      s.*c.member = sign * c.bound * (1 + 1e-9);
+      try {
+        planner.plan(g, s, obj);
+        ADD_FAILURE() << c.name << " " << s.*c.member << ": no exception";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(std::string(c.name) + " = "), std::string::npos) << e.what();
+      }
+    }
+  }
+  RobotState s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
+  s.v_z = 1e6;  // what hung the planner: 10^7 collision samples per primitive
+  EXPECT_THROW(planner.plan(g, s, obj), std::invalid_argument);
+  // With no blend the accelerations are never used, and any finite one plans.
+  PlannerConfig no_blend = cfg;
+  no_blend.primitives.blend_time = 0.0;
+  s = RobotState::At({4.5, 4.5, 1.5}, 0.0);
+  s.a_x = 1e9;
+  EXPECT_NO_THROW(Planner(geo, no_blend).plan(g, s, obj));
+}
+
 TEST(PlannerConfig, Validation) {
   const GridGeometry geo({0, 0, 0}, {3, 3, 3}, 0.3);
   PlannerConfig c;

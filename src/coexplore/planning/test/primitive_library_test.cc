@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace coexplore {
 namespace {
@@ -73,6 +74,31 @@ TEST(PrimitiveLibrary, FallbacksTurnInPlaceAndHover) {
   EXPECT_EQ(h.end_state().yaw_rate, 0.0);
   // Braking from 0.75 m/s over the 0.5 s blend covers 0.75 * 0.5 / 2 m.
   EXPECT_NEAR((h.end_state().position - s.position).norm(), 0.1875, 1e-3);
+}
+
+// The states a flight passes through stay well within the start bound: from
+// rest, replanning from the reference state at blend and period offsets
+// through every kind of primitive in turn never reaches half of it.
+TEST(PrimitiveLibrary, FlownStatesStayWithinTheStartBound) {
+  for (const PrimitiveLibraryConfig& config : {PrimitiveLibraryConfig::PaperSim(), PrimitiveLibraryConfig::PaperHw()}) {
+    const PrimitiveLibrary lib(config);
+    PrimitiveLibraryConfig half = config;  // the bound of a library twice as slow: half of ours
+    half.v_max /= 2;
+    for (double& v : half.vertical_speeds) v /= 2;
+    for (double& w : half.yaw_rates) w /= 2;
+    half.turn_yaw_rate /= 2;
+    const PrimitiveLibrary tight(half);
+    RobotState s = RobotState::At({0, 0, 1}, 0.0);
+    const double offsets[] = {0.1, 0.25, 0.4, 0.5, 1.0, 2.0};
+    for (int step = 0; step < 300; ++step) {
+      std::vector<MotionPrimitive> all = lib.forward(s);
+      for (MotionPrimitive& p : lib.turn_in_place(s)) all.push_back(std::move(p));
+      all.push_back(lib.hover(s));
+      const MotionPrimitive& p = all[(step * 7) % all.size()];
+      s = p.state_at(offsets[step % 6]);
+      EXPECT_NO_THROW(tight.check_start(s)) << step;
+    }
+  }
 }
 
 TEST(PrimitiveLibrary, ValidationNamesTheBadValue) {

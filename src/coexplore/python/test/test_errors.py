@@ -1,11 +1,13 @@
 """Bad arguments raise ValueError, calls out of order RuntimeError, each with
 the C++ one-line message naming what is wrong; a failed call changes nothing."""
 
+import json
+
 import numpy as np
 import pytest
 
 import coexplore
-from conftest import EXAMPLE, read_observation_pose, read_ply_xyz
+from conftest import EXAMPLE, SOURCE_DIR, read_observation_pose, read_ply_xyz
 
 HUMAN_POSE = read_observation_pose(EXAMPLE / "human.yaml")
 CLOUD = read_ply_xyz(EXAMPLE / "human_cloud.ply")
@@ -143,6 +145,50 @@ def test_bad_plan_state(seen):
     one_line(e, "plan: velocity")
     with pytest.raises(ValueError):
         seen.plan(0.0, [100.0, 0.0, 1.6], 0.0)  # outside the map (the planner's message)
+
+
+def test_plan_refuses_a_state_beyond_the_speed_bound(seen):
+    """A huge but finite speed or acceleration (which made the planner sample
+    each motion for minutes) is the engine's one-line ValueError naming the
+    value; the refused plan changes nothing, and a sane one still plans."""
+    at = [0.0, 0.0, 1.6]
+    for call, needles in [
+        (lambda: seen.plan(0.0, at, 0.0, velocity=[0.0, 0.0, 1e6]), ["v_z = 1e+06 m/s", "bound 7.5 m/s"]),
+        (lambda: seen.plan(0.0, at, 0.0, velocity=[1e5, 0.0, 0.0]), ["v_x = 100000 m/s"]),
+        (lambda: seen.plan(0.0, coexplore.RobotState(at, 0.0, a_x=1e9)), ["a_x = 1e+09 m/s^2"]),
+        (lambda: seen.plan(0.0, coexplore.RobotState(at, 0.0, yaw_rate=-1e3)), ["yaw_rate = -1000 rad/s"]),
+    ]:
+        with pytest.raises(ValueError) as e:
+            call()
+        one_line(e, "planner: start state", *needles)
+    assert seen.stats()["plans"] == 0
+    seen.plan(0.0, at, 0.0, velocity=[0.5, 0.0, 0.1])
+    assert seen.stats()["plans"] == 1
+
+
+def test_replay_lists_a_recorded_state_beyond_the_bound(cli, tmp_path):
+    """`coexplore replay` of a state.txt row with v_z = 1e6 finishes (it hung)
+    and lists that plan as invalid_state, naming the value."""
+    import shutil
+    import subprocess
+    rec = tmp_path / "recording"
+    shutil.copytree(SOURCE_DIR / "examples" / "recorded_trial" / "recording", rec)
+    state = rec / "robot" / "state.txt"
+    lines = state.read_text().splitlines()
+    first = next(i for i, line in enumerate(lines) if not line.startswith("#"))
+    row = lines[first].split()
+    assert float(row[0]) == 0.0  # the first plan's state
+    row[6] = "1e6"  # v_z
+    lines[first] = " ".join(row)
+    state.write_text("\n".join(lines) + "\n")
+    r = subprocess.run([cli, "replay", "--config", rec / "config.yaml", "--human", rec / "human", "--robot",
+                        rec / "robot", "--out", tmp_path / "out"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    plans = json.loads((tmp_path / "out" / "stats.json").read_text())["replay"]["plans"]
+    assert plans["invalid_state"] == 1, plans
+    assert "v_z = 1e+06" in plans["first_invalid_state"], plans
+    rows = (tmp_path / "out" / "plans.csv").read_text().splitlines()
+    assert rows[1].split(",")[6] == "invalid_state" and "invalid_state" not in "".join(rows[2:]), rows
 
 
 def test_bad_names_and_files(tmp_path):
