@@ -1,5 +1,7 @@
 // map subcommand: fuses a human observation (which marks the ROI) and any robot
 // observations into the shared map, and writes map.bt, cells.ply, stats.json.
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <memory>
 #include <spdlog/spdlog.h>
@@ -28,9 +30,15 @@ void run_map(const MapArgs& args) {
   for (const auto& r : args.robots) robots.push_back(read_observation_file(r));
 
   const FusedMap map = fuse_observations(config, human, robots);
-  if (map.skipped_nonfinite > 0) {
-    spdlog::warn("skipped {} non-finite (NaN/inf) points; they were not integrated", map.skipped_nonfinite);
+  int64_t skipped = 0;
+  for (const FusedObservation& o : map.observations) {
+    skipped += o.report.skipped_nonfinite;
+    spdlog::info("{} ({}): {} points fused ({} rays, {} hits, {} no return), {} below min range, {} non-finite "
+                 "skipped{}",
+                 o.file, o.sensor, o.points, o.report.rays, o.report.hits, o.report.no_return, o.below_min_range,
+                 o.report.skipped_nonfinite, o.sensor == "human" ? fmt::format(", {} ROI cells marked", o.roi_marked) : "");
   }
+  if (skipped > 0) spdlog::warn("skipped {} non-finite (NaN/inf) points; they were not integrated", skipped);
   write_map_outputs(map, args.out);
   const MapCounts c = map.grid().counts();
   spdlog::info("map: {} cells ({} unknown, {} free, {} occupied), {} ROI; entropy {:.1f} bits, ROI {:.1f} bits",

@@ -10,8 +10,8 @@
 namespace coexplore {
 
 /// The config as YAML sections, numbers at full precision; parse_explorer_config
-/// of the text gives `config` back, bit for bit (always_update_distance aside:
-/// it is no config key).
+/// of the text gives `config` back, bit for bit (always_update_distance and
+/// skip_nonfinite_points aside: they are no config keys).
 std::string explorer_config_yaml(const ExplorerConfig& config);
 
 }  // namespace coexplore

@@ -98,7 +98,7 @@ void Explorer::check_pose(const Eigen::Isometry3d& pose, const char* call) const
 std::span<const Eigen::Vector3f> Explorer::to_world(const Eigen::Isometry3d& pose,
                                                     std::span<const Eigen::Vector3f> points, PointFrame frame,
                                                     const char* call) {
-  for (size_t i = 0; i < points.size(); ++i) {
+  for (size_t i = 0; i < points.size() && !config_.skip_nonfinite_points; ++i) {
     if (!points[i].allFinite()) {
       throw std::invalid_argument(fmt::format("{}: point {} of {} is not finite", call, i, points.size()));
     }
@@ -113,8 +113,9 @@ std::span<const Eigen::Vector3f> Explorer::to_world(const Eigen::Isometry3d& pos
 FrameReport Explorer::fuse(const Eigen::Isometry3d& pose, std::span<const Eigen::Vector3f> world,
                            const ScanOptions& options, SensorTotals& totals) {
   FrameReport r;
-  r.points = static_cast<int64_t>(world.size());
   r.scan = integrator_.integrate(*map_, pose.translation(), world, options);
+  r.points = static_cast<int64_t>(world.size()) - r.scan.skipped_nonfinite;
+  skipped_nonfinite_ += r.scan.skipped_nonfinite;
   ++totals.frames;
   totals.points += r.points;
   totals.rays += r.scan.rays;
@@ -233,6 +234,8 @@ nlohmann::json Explorer::stats() const {
                                  human_totals_.no_return);
   j["robot_frames"] = totals_json(robot_totals_.frames, robot_totals_.points, robot_totals_.rays, robot_totals_.hits,
                                   robot_totals_.no_return);
+  j["observations"] = human_totals_.frames + robot_totals_.frames;
+  j["skipped_nonfinite"] = skipped_nonfinite_;
   j["plans"] = plans_;
   return j;
 }
@@ -256,6 +259,7 @@ void Explorer::reset() {
   human_totals_ = {};
   robot_totals_ = {};
   plans_ = 0;
+  skipped_nonfinite_ = 0;
 }
 
 }  // namespace coexplore

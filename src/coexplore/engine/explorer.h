@@ -48,7 +48,7 @@ enum class PointFrame {
 
 /// What fusing one frame did.
 struct FrameReport {
-  int64_t points = 0;      ///< points handed to the integrator
+  int64_t points = 0;      ///< finite points fused (scan.skipped_nonfinite counts the others)
   int64_t roi_marked = 0;  ///< cells this view newly marked as ROI (human views only)
   ScanReport scan;
 };
@@ -138,7 +138,10 @@ class Explorer {
   /// The time of the newest input, or nullopt before any.
   std::optional<double> last_time() const;
 
-  /// map_stats_json of the map plus the engine's frame totals.
+  /// The engine's stats.json, what save() writes and every client reports:
+  /// map_stats_json of the map plus objective, the frame totals human_views and
+  /// robot_frames, observations (views + frames fused), skipped_nonfinite
+  /// (points dropped under skip_nonfinite_points) and plans.
   nlohmann::json stats() const;
   /// Writes dir/map.bt, cells.ply and stats.json (stats()) together, as
   /// `coexplore map` does; `extra` keys are merged into stats.json.
@@ -156,8 +159,9 @@ class Explorer {
   void check_time(double t, Stream stream, const char* call) const;
   void check_camera(const DepthCamera& camera, const SensorConfig& sensor, const char* call) const;
   void check_pose(const Eigen::Isometry3d& world_from_camera, const char* call) const;
-  // Checks every point is finite; world-frame points pass through, camera-frame
-  // ones are transformed into world_.
+  // Checks every point is finite (unless skip_nonfinite_points: the integrator
+  // skips and counts them); world-frame points pass through, camera-frame ones
+  // are transformed into world_.
   std::span<const Eigen::Vector3f> to_world(const Eigen::Isometry3d& world_from_camera,
                                             std::span<const Eigen::Vector3f> points, PointFrame frame,
                                             const char* call);
@@ -180,6 +184,7 @@ class Explorer {
   SensorTotals human_totals_, robot_totals_;
   std::vector<Eigen::Vector3f> world_;  // a frame's world-frame points (camera-frame input transformed)
   int64_t plans_ = 0;
+  int64_t skipped_nonfinite_ = 0;
 };
 
 }  // namespace coexplore

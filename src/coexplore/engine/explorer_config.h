@@ -27,6 +27,10 @@ struct ExplorerConfig {
   /// (CSQMI, ROI-CSQMI). Off by default: skipping it changes no score and no
   /// motion, only the time taken.
   bool always_update_distance = false;
+  /// Drop a frame's NaN/inf points (counted in stats()'s skipped_nonfinite)
+  /// instead of refusing the frame: the holes of an organised cloud read from
+  /// a file (`coexplore map`). Off by default: a live sensor's points are finite.
+  bool skip_nonfinite_points = false;
 
   /// Throws std::invalid_argument naming the bad value.
   void validate() const;

@@ -297,6 +297,7 @@ TrialOutcome TrialRun::run() {
   summarise();
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   out_.map = std::make_unique<OccupancyGrid>(explorer_.map());
+  out_.stats = explorer_.stats();
   if (recorder_) recorder_->finish();
   return std::move(out_);
 }

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "coexplore/engine/explorer_config.h"
@@ -64,6 +65,7 @@ struct TrialOutcome {
   std::vector<PlanRow> plans;
   std::vector<Eigen::Vector3f> trajectory;  ///< robot positions at every mapping step
   std::unique_ptr<OccupancyGrid> map;       ///< the final map
+  nlohmann::json stats;                     ///< the engine's stats() at the end (Explorer::stats)
 };
 
 /// The seed of one of a trial's random streams: stream 1 draws the robot's

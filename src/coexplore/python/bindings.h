@@ -52,8 +52,10 @@ class MapData {
  public:
   /// An engine's map: `explorer` and `mutex` outlive this object.
   MapData(const Explorer& explorer, std::mutex& mutex);
-  /// A finished map owned here, built with `config` by an engine for `objective`.
-  MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config, const std::string& objective);
+  /// A finished map owned here, built with `config` by an engine for
+  /// `objective` whose last stats() were `stats`.
+  MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config, const std::string& objective,
+          nlohmann::json stats);
 
   const OccupancyGrid& grid() const { return *grid_; }
   const ExplorerConfig& config() const { return config_; }
@@ -65,7 +67,7 @@ class MapData {
   /// last copy (its human views, which mark the ROI as they are added, changed
   /// in number). Call with the engine locked; Engine::locked does after every use.
   void sync_roi();
-  /// The stats.json keys: the engine's stats(), or map_stats_json for an owned map.
+  /// The engine's stats() (stats.json): now, or as the finished engine left them.
   nlohmann::json stats() const;
   /// f() without the GIL, serialised with the engine's changes (without_gil_locked;
   /// an owned map has a lock of its own).
@@ -84,6 +86,7 @@ class MapData {
   std::mutex* mutex_;
   std::vector<uint8_t> roi_;
   size_t roi_views_copied_ = 0;
+  nlohmann::json final_stats_;
 
   void copy_roi();
 };

@@ -228,7 +228,7 @@ void bind_engine(py::module_& m) {
             const std::string path = to_path(dir);
             e.locked([&](const Explorer& x) { x.save(path); });
           },
-          py::arg("dir"), "Writes dir/map.bt, cells.ply and stats.json together, as `coexplore map` does.")
+          py::arg("dir"), "Writes dir/map.bt, cells.ply and stats.json (stats()) together, all or none: the files `coexplore map` writes.")
       .def_property_readonly(
           "map", [](Engine& e) { return std::shared_ptr<MapData>(e.shared_from_this(), &e.map); },
           "The shared map (always the same object; it and its views keep the engine alive).")

@@ -9,7 +9,6 @@
 
 #include <stdexcept>
 
-#include "coexplore/io/map_writers.h"
 #include "coexplore/objective/objective.h"
 #include "coexplore/python/bindings.h"
 
@@ -23,7 +22,8 @@ MapData::MapData(const Explorer& explorer, std::mutex& mutex)
       mutex_(&mutex),
       roi_(static_cast<size_t>(explorer.map().num_cells()), 0) {}
 
-MapData::MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config, const std::string& objective)
+MapData::MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config, const std::string& objective,
+                 nlohmann::json stats)
     : owned_(std::move(grid)),
       grid_(owned_.get()),
       config_(std::move(config)),
@@ -32,7 +32,8 @@ MapData::MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config, con
                           ->reads_distance()),
       own_mutex_(std::make_unique<std::mutex>()),
       mutex_(own_mutex_.get()),
-      roi_(static_cast<size_t>(grid_->num_cells()), 0) {
+      roi_(static_cast<size_t>(grid_->num_cells()), 0),
+      final_stats_(std::move(stats)) {
   copy_roi();
 }
 
@@ -46,7 +47,7 @@ void MapData::sync_roi() {
   roi_views_copied_ = explorer_->roi_views().size();
 }
 
-nlohmann::json MapData::stats() const { return explorer_ ? explorer_->stats() : map_stats_json(*grid_); }
+nlohmann::json MapData::stats() const { return explorer_ ? explorer_->stats() : final_stats_; }
 
 namespace {
 
@@ -116,9 +117,11 @@ void bind_map(py::module_& m) {
       .def(
           "stats",
           [](const MapData& d) { return to_python(d.locked([&] { return d.stats(); })); },
-          "The stats.json of Explorer.save as a dict: cell counts (unknown, free, occupied, roi, roi_*), "
-          "map_entropy_bits, roi_entropy_bits, grid, and for an engine's map objective, human_views, "
-          "robot_frames and plans.")
+          "The engine's stats.json as a dict, the file Explorer.save and `coexplore map` write (`coexplore "
+          "replay` adds its replay section): cell counts (unknown, free, occupied, roi, roi_*), "
+          "map_entropy_bits, roi_entropy_bits, grid, objective, human_views and robot_frames (frames, points, "
+          "rays, hits, no_return), observations (views + frames fused), skipped_nonfinite and plans; for a "
+          "finished trial's map, as its engine left them.")
       .def_property_readonly("shape", [](const MapData& d) {
             const CellIndex& n = d.grid().geometry().dims();
             return py::make_tuple(n.x(), n.y(), n.z());

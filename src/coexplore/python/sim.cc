@@ -78,7 +78,7 @@ TrialResult simulate_py_trial(py::object env, const std::string& objective, uint
   for (size_t i = 0; i < o->trajectory.size(); ++i)
     for (int k = 0; k < 3; ++k) traj.mutable_data()[3 * i + k] = o->trajectory[i][k];
   r.trajectory = traj;
-  r.map = std::make_shared<MapData>(std::move(o->map), tc.explorer_config(*world), objective);
+  r.map = std::make_shared<MapData>(std::move(o->map), tc.explorer_config(*world), objective, std::move(o->stats));
   return r;
 }
 

@@ -234,6 +234,34 @@ TEST_F(ExplorerTest, ResetForgetsEverything) {
   expect_same(first, snapshot(ex.map()));
 }
 
+// With skip_nonfinite_points a frame's NaN/inf points are dropped and counted
+// (stats' skipped_nonfinite) rather than refused, and the map is the one the
+// finite points alone build; observations counts the views and frames fused.
+TEST(ExplorerStats, SkipNonfinitePointsDropsAndCountsThem) {
+  ExplorerConfig c = small_config();
+  c.skip_nonfinite_points = true;
+  Explorer skipping(c, "oavi"), clean(small_config(), "oavi");
+  const Eigen::Isometry3d pose = camera_pose_from_yaw(kHuman, 0.0);
+  const std::vector<Eigen::Vector3f> pts = wall_points(c.map.human.camera, 4.0);
+  std::vector<Eigen::Vector3f> holes = pts;
+  holes.insert(holes.begin() + 3, Eigen::Vector3f(NAN, 0, 1));
+  holes.push_back(Eigen::Vector3f(0, INFINITY, 1));
+  for (Explorer* ex : {&skipping, &clean}) {
+    const std::vector<Eigen::Vector3f>& in = ex == &skipping ? holes : pts;
+    const FrameReport r = ex->add_human_view(0.0, pose, in);
+    EXPECT_EQ(r.points, int64_t(pts.size()));
+    EXPECT_EQ(r.scan.skipped_nonfinite, ex == &skipping ? 2 : 0);
+    ex->add_robot_frame(1.0, pose, in);
+  }
+  expect_same(snapshot(clean.map()), snapshot(skipping.map()));
+  const nlohmann::json s = skipping.stats(), t = clean.stats();
+  EXPECT_EQ(s["skipped_nonfinite"], 4);
+  EXPECT_EQ(t["skipped_nonfinite"], 0);
+  EXPECT_EQ(s["observations"], 2);
+  EXPECT_EQ(s["human_views"], t["human_views"]);  // the finite points only
+  EXPECT_THROW(clean.add_robot_frame(2.0, pose, holes), std::invalid_argument);  // off: refused
+}
+
 TEST(ExplorerConfigTest, UnknownObjectiveIsRefused) {
   EXPECT_THROW(Explorer(small_config(), "entropy"), std::invalid_argument);
 }

@@ -55,7 +55,7 @@ TEST(SimpleScene, HumanObservationMatchesTheScene) {
       EXPECT_FALSE(map.grid().observed(i));
     }
   }
-  EXPECT_EQ(map.skipped_nonfinite, 0);
+  EXPECT_EQ(map.explorer->stats()["skipped_nonfinite"], 0);
   // One ray per point of the cloud (all finite, none within min range), counted
   // from the file rather than remembered (README: 15492).
   const PointCloud cloud = read_point_cloud(human.cloud);
@@ -87,8 +87,9 @@ TEST(SimpleScene, OutputsWrittenAndMapBtLoads) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["roi"], c.roi);
-  EXPECT_EQ(j["observations"].size(), 2u);
-  EXPECT_GT(j["observations"][1]["scan"]["no_return"].get<int64_t>(), 0);  // robot sees past 5 m
+  EXPECT_EQ(j, map.explorer->stats());  // the engine's stats are the job's
+  EXPECT_EQ(j["observations"], 2);
+  EXPECT_GT(j["robot_frames"]["no_return"].get<int64_t>(), 0);  // robot sees past 5 m
   EXPECT_EQ(read_ply(dir / "out/cells.ply").points.size(), size_t(c.occupied + c.roi - j["roi_occupied"].get<int64_t>()));
 }
 
@@ -104,7 +105,9 @@ TEST(SimpleScene, NanPointsAreSkippedAndCounted) {
   const MapConfig config = scene_config();
   const FusedMap with_nan = fuse_observations(config, read_observation_file(dir / "h.yaml"), {});
   const FusedMap clean = fuse_observations(config, read_observation_file(kScene / "human.yaml"), {});
-  EXPECT_EQ(with_nan.skipped_nonfinite, 3);
+  EXPECT_EQ(with_nan.explorer->stats()["skipped_nonfinite"], 3);
+  EXPECT_EQ(with_nan.observations.at(0).report.skipped_nonfinite, 3);
+  EXPECT_EQ(with_nan.observations.at(0).points, clean.observations.at(0).points);
   EXPECT_EQ(with_nan.grid().counts().occupied, clean.grid().counts().occupied);
   EXPECT_DOUBLE_EQ(with_nan.grid().map_entropy_bits(), clean.grid().map_entropy_bits());
 }
@@ -132,7 +135,7 @@ TEST(SimpleScene, ShortRangeRobotFuses) {
   const FusedMap map = fuse_observations(config, read_observation_file(kScene / "human.yaml"),
                                          {read_observation_file(kScene / "robot.yaml")});
   EXPECT_EQ(map.observations.size(), 2u);
-  EXPECT_FALSE(map.stats().contains("objective"));
+  EXPECT_EQ(map.explorer->stats()["robot_frames"]["frames"], 1);
 }
 
 }  // namespace

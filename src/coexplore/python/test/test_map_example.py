@@ -60,12 +60,19 @@ def test_roi_and_occupied_cells_equal_the_cli_cells_ply(explorer, cli_map):
     np.testing.assert_array_equal(m.state() == 2, occupied)
 
 
-def test_stats_equal_the_cli_stats(explorer, cli_map):
+def test_stats_equal_the_cli_stats(explorer, cli_map, tmp_path):
+    """stats() has the keys of stats.json, whoever writes it: `coexplore map`,
+    Explorer.save, and a finished trial's map; here the values are equal too
+    (the same inputs into the same engine)."""
     cli = json.loads((cli_map / "stats.json").read_text())
     ours = explorer.map.stats()
-    for key in ["unknown", "free", "occupied", "roi", "roi_unknown", "roi_free", "roi_occupied", "map_entropy_bits",
-                "roi_entropy_bits", "grid"]:
-        assert ours[key] == cli[key], key
+    explorer.save(tmp_path / "saved")
+    saved = json.loads((tmp_path / "saved" / "stats.json").read_text())
+    trial = coexplore.simulate_trial("single_wall", "csqmi", 0, duration=1.0).map.stats()
+    assert set(ours) == set(cli) == set(saved) == set(explorer.stats()) == set(trial), \
+        (set(ours) ^ set(cli), set(ours) ^ set(saved), set(ours) ^ set(trial))
+    assert ours == cli == saved
+    assert ours["observations"] == 2 and ours["skipped_nonfinite"] == 0 and trial["observations"] > 10
     # The running entropy sum the engine keeps is the sum over the view's cells.
     a = np.abs(explorer.map.log_odds.astype(np.float64))
     e = np.exp(-a)
