@@ -205,6 +205,7 @@ Plan Explorer::plan(double t, const RobotState& state) {
 }
 
 RobotState Explorer::reference_state(double t) const {
+  if (!std::isfinite(t)) throw std::invalid_argument(fmt::format("reference_state: time stamp is not finite ({})", t));
   if (!committed_) throw std::logic_error("reference_state: no plan yet");
   const double offset = t - committed_t_;
   if (offset <= committed_->duration()) return committed_->state_at(offset);

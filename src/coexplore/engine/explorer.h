@@ -114,7 +114,8 @@ class Explorer {
 
   /// Chooses the next motion from `state` at time t (METHOD.md §8) and commits
   /// to it. Requires a human view first; `state` must be finite, inside the
-  /// map and within the start-state bound (PrimitiveLibrary::check_start). Pass reference_state(t) while flying a plan: it carries the
+  /// map and within the start-state bound (PrimitiveLibrary::check_start).
+  /// Pass reference_state(t) while flying a plan: it carries the
   /// accelerations the next primitive starts from. Replan within the chosen
   /// primitive's duration: only that much of the motion was checked.
   Plan plan(double t, const RobotState& state);
@@ -123,7 +124,8 @@ class Explorer {
   const MotionPrimitive* committed() const { return committed_.get(); }
   double committed_since() const { return committed_t_; }
   /// The committed motion's reference state at time t; after its duration,
-  /// its end pose at rest. Throws std::logic_error before the first plan.
+  /// its end pose at rest. Throws std::invalid_argument for a non-finite t,
+  /// std::logic_error before the first plan.
   RobotState reference_state(double t) const;
 
   /// Read access to the shared map and what the engine is made of.

@@ -37,6 +37,11 @@ auto without_gil_locked(std::mutex& mutex, F&& f) {
   return std::forward<F>(f)();
 }
 
+/// The settings an Explorer or Map was built with, Python's FrozenConfig: a
+/// Config whose always_update_distance cannot be set, since setting it on this
+/// copy would change nothing.
+struct FrozenConfig : ExplorerConfig {};
+
 /// A depth camera and the metres per unit of its uint16 images.
 struct PyCamera {
   DepthCamera camera;

@@ -83,6 +83,21 @@ void bind_config(py::module_& m) {
                            c.map.human.camera.max_range());
       });
 
+  py::class_<FrozenConfig, ExplorerConfig>(
+      m, "FrozenConfig",
+      "The Config an Explorer or a Map was built with (Explorer.config, Map.config): a copy, so its "
+      "always_update_distance is read-only; set it on a Config before building the Explorer. An Explorer "
+      "can be built from it.")
+      .def_property_readonly("always_update_distance", [](const FrozenConfig& c) { return c.always_update_distance; },
+                             "Whether the engine keeps eq. 1's distances even when its objective does not read them.")
+      .def("__setattr__", [](const FrozenConfig&, const std::string& name, py::object) {
+        // Python's own message for a read-only property does not name it.
+        throw py::attribute_error(fmt::format("FrozenConfig.{} is read-only: a copy of the settings an engine was "
+                                              "built with, whose change would change nothing (set always_update_distance "
+                                              "on a Config before building the Explorer)",
+                                              name));
+      });
+
   m.def("load_config", &load_config, py::arg("path"),
         "Reads an engine config, the file `coexplore map` and `coexplore replay` take: grid (required), human, "
         "robot, objective and planning (the replay section, and sim and study, are accepted unread). Errors are "

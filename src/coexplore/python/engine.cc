@@ -233,8 +233,9 @@ void bind_engine(py::module_& m) {
           "map", [](Engine& e) { return std::shared_ptr<MapData>(e.shared_from_this(), &e.map); },
           "The shared map (always the same object; it and its views keep the engine alive).")
       .def("stats", [](py::object self) { return self.attr("map").attr("stats")(); }, "Map.stats() of the engine's map.")
-      .def_property_readonly("config", [](Engine& e) { return e.locked([](const Explorer& x) { return x.config(); }); },
-                             "The engine's Config.")
+      .def_property_readonly("config",
+                             [](Engine& e) { return e.locked([](const Explorer& x) { return FrozenConfig{x.config()}; }); },
+                             "The Config the engine was built with, as a read-only FrozenConfig.")
       .def_property_readonly(
           "objective", [](Engine& e) { return e.locked([](const Explorer& x) { return std::string(x.objective().name()); }); },
           "The objective's name.")

@@ -51,30 +51,54 @@ nlohmann::json MapData::stats() const { return explorer_ ? explorer_->stats() : 
 
 namespace {
 
-// A (3,) or (N, 3) array of numbers as rows of doubles; `single` for (3,).
-std::vector<Eigen::Vector3d> rows_of(py::object obj, const char* what, bool& single) {
-  const py::array a = as_array(obj, what);
-  const char kind = a.dtype().kind();
-  if (kind != 'f' && kind != 'i' && kind != 'u') {
-    throw std::invalid_argument(fmt::format("{}: expected an array of numbers", what));
+// A (3,) or (N, 3) array of numbers: its rows as doubles, and a way to answer
+// in its shape. Converted with the GIL; each query then runs over the rows
+// without it (a million rows take about a second).
+class Rows {
+ public:
+  Rows(py::object obj, const char* what) : in_(as_array(obj, what)) {
+    const char kind = in_.dtype().kind();
+    if (kind != 'f' && kind != 'i' && kind != 'u') {
+      throw std::invalid_argument(fmt::format("{}: expected an array of numbers", what));
+    }
+    single_ = in_.ndim() == 1;
+    if (!((single_ && in_.shape(0) == 3) || (in_.ndim() == 2 && in_.shape(1) == 3))) {
+      throw std::invalid_argument(fmt::format("{}: expected shape (3,) or (N, 3)", what));
+    }
+    in_ = c_array<double>(in_, what);
+    n_ = single_ ? 1 : static_cast<size_t>(in_.shape(0));
   }
-  single = a.ndim() == 1;
-  if (!((single && a.shape(0) == 3) || (a.ndim() == 2 && a.shape(1) == 3))) {
-    throw std::invalid_argument(fmt::format("{}: expected shape (3,) or (N, 3)", what));
-  }
-  const auto d = c_array<double>(a, what);
-  std::vector<Eigen::Vector3d> rows(single ? 1 : static_cast<size_t>(a.shape(0)));
-  for (size_t i = 0; i < rows.size(); ++i) rows[i] = Eigen::Vector3d(d.data() + 3 * i);
-  return rows;
-}
+  size_t size() const { return n_; }
+  Eigen::Vector3d operator[](size_t i) const { return Eigen::Vector3d(static_cast<const double*>(in_.data()) + 3 * i); }
 
-template <class T>
-py::array rows_array(const std::vector<Eigen::Matrix<T, 3, 1>>& rows, bool single) {
-  py::array_t<T> a = single ? py::array_t<T>(3) : py::array_t<T>({py::ssize_t(rows.size()), py::ssize_t(3)});
-  for (size_t i = 0; i < rows.size(); ++i)
-    for (int k = 0; k < 3; ++k) a.mutable_data()[3 * i + k] = rows[i][k];
-  return a;
-}
+  /// f(i, out + 3 i) for every row without the GIL, into a T array of the input's shape.
+  template <class T, class F>
+  py::array map(F&& f) const {
+    py::array_t<T> out = single_ ? py::array_t<T>(3) : py::array_t<T>({py::ssize_t(n_), py::ssize_t(3)});
+    T* o = out.mutable_data();
+    {
+      py::gil_scoped_release release;
+      for (size_t i = 0; i < n_; ++i) f(i, o + 3 * i);
+    }
+    return out;
+  }
+  /// Whether each row passes `test`, without the GIL: a bool, or a bool array for (N, 3).
+  template <class F>
+  py::object test(F&& test) const {
+    py::array_t<bool> out(static_cast<py::ssize_t>(n_));
+    bool* o = out.mutable_data();
+    {
+      py::gil_scoped_release release;
+      for (size_t i = 0; i < n_; ++i) o[i] = test((*this)[i]);
+    }
+    return single_ ? py::object(py::bool_(o[0])) : py::object(out);
+  }
+
+ private:
+  py::array in_;
+  bool single_ = false;
+  size_t n_ = 0;
+};
 
 const MapData& data(py::object self) { return self.cast<const MapData&>(); }
 
@@ -130,7 +154,7 @@ void bind_map(py::module_& m) {
       .def_property_readonly("resolution", [](const MapData& d) { return d.grid().geometry().resolution(); },
                              "Cell edge (m).")
       .def_property_readonly("origin", [](const MapData& d) {
-            return rows_array<double>({d.grid().geometry().min()}, true);
+            return vec3_array(d.grid().geometry().min());
           }, "The grid's lower corner (m): cell (0, 0, 0) spans origin .. origin + resolution.")
       .def_property_readonly("map_entropy_bits",
                              [](const MapData& d) { return d.locked([&] { return d.grid().map_entropy_bits(); }); },
@@ -138,33 +162,30 @@ void bind_map(py::module_& m) {
       .def_property_readonly("roi_entropy_bits",
                              [](const MapData& d) { return d.locked([&] { return d.grid().roi_entropy_bits(); }); },
                              "The same sum over the ROI cells.")
-      .def_property_readonly("config", [](const MapData& d) { return d.config(); },
-                             "The Config the map was built with (score_viewpoints scores with its objective settings).")
+      .def_property_readonly("config", [](const MapData& d) { return FrozenConfig{d.config()}; },
+                             "The Config the map was built with, as a read-only FrozenConfig (score_viewpoints "
+                             "scores with its objective settings).")
       .def(
           "contains",
           [](const MapData& d, py::object points) {
-            bool single = false;
-            const auto rows = rows_of(points, "contains: points", single);
-            py::array_t<bool> out(static_cast<py::ssize_t>(rows.size()));
-            for (size_t i = 0; i < rows.size(); ++i) out.mutable_data()[i] = d.grid().geometry().contains(rows[i]);
-            return single ? py::object(py::bool_(out.at(0))) : py::object(out);
+            const GridGeometry& g = d.grid().geometry();
+            return Rows(points, "contains: points").test([&](const Eigen::Vector3d& p) { return g.contains(p); });
           },
           py::arg("points"), "Whether each world point (m) lies inside the grid box: a bool, or a bool array for (N, 3).")
       .def(
           "world_to_cell",
           [](const MapData& d, py::object points) {
-            bool single = false;
-            const auto rows = rows_of(points, "world_to_cell: points", single);
+            const Rows rows(points, "world_to_cell: points");
             const GridGeometry& g = d.grid().geometry();
-            std::vector<Eigen::Matrix<int64_t, 3, 1>> cells;
-            for (size_t i = 0; i < rows.size(); ++i) {
-              if (!g.contains(rows[i])) {
-                throw std::invalid_argument(fmt::format("world_to_cell: point {} ({}, {}, {}) lies outside the map", i,
-                                                        rows[i].x(), rows[i].y(), rows[i].z()));
+            return rows.map<int64_t>([&](size_t i, int64_t* out) {
+              const Eigen::Vector3d p = rows[i];
+              if (!g.contains(p)) {
+                throw std::invalid_argument(
+                    fmt::format("world_to_cell: point {} ({}, {}, {}) lies outside the map", i, p.x(), p.y(), p.z()));
               }
-              cells.push_back(g.cell_of(rows[i]).cast<int64_t>());
-            }
-            return rows_array(cells, single);
+              const CellIndex c = g.cell_of(p);
+              for (int k = 0; k < 3; ++k) out[k] = c[k];
+            });
           },
           py::arg("points"),
           "The (ix, iy, iz) cell of each world point (m), int64, shape (3,) or (N, 3) like the input (floor "
@@ -172,20 +193,17 @@ void bind_map(py::module_& m) {
       .def(
           "cell_to_world",
           [](const MapData& d, py::object cells) {
-            bool single = false;
-            const auto rows = rows_of(cells, "cell_to_world: cells", single);
+            const Rows rows(cells, "cell_to_world: cells");
             const GridGeometry& g = d.grid().geometry();
-            std::vector<Eigen::Vector3d> centres;
-            for (size_t i = 0; i < rows.size(); ++i) {
+            return rows.map<double>([&](size_t i, double* out) {
               const Eigen::Array3d r = rows[i].array();
               if (!((r >= 0).all() && (r < g.dims().cast<double>().array()).all() && (r == r.floor()).all())) {
                 throw std::invalid_argument(fmt::format("cell_to_world: cell {} ({}, {}, {}) is not a cell of the {}x{}x{} map", i,
-                                                        rows[i].x(), rows[i].y(), rows[i].z(), g.dims().x(), g.dims().y(),
-                                                        g.dims().z()));
+                                                        r.x(), r.y(), r.z(), g.dims().x(), g.dims().y(), g.dims().z()));
               }
-              centres.push_back(g.center(CellIndex(rows[i].cast<int>())));
-            }
-            return rows_array(centres, single);
+              const Eigen::Vector3d c = g.center(CellIndex(r.cast<int>()));
+              std::copy(c.data(), c.data() + 3, out);
+            });
           },
           py::arg("cells"),
           "The world centre (m) of each (ix, iy, iz) cell, float64, shape (3,) or (N, 3) like the input. "

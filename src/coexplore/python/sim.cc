@@ -50,15 +50,11 @@ TrialResult simulate_py_trial(py::object env, const std::string& objective, uint
   check_objective_name(objective);
   std::optional<TrialOutcome> o;
   std::optional<World> loaded;
-  const World* world = nullptr;
-  if (py::isinstance<PyWorld>(env)) {
-    world = &env.cast<const PyWorld&>().world;
-  } else {
-    loaded.emplace(load_world(to_path(env)));
-    world = &*loaded;
-  }
+  const World* world = py::isinstance<PyWorld>(env) ? &env.cast<const PyWorld&>().world : nullptr;
+  const std::string name = world ? std::string() : to_path(env);
   {
-    py::gil_scoped_release release;
+    py::gil_scoped_release release;  // a named world loads without the GIL too (a cave: most of a second)
+    if (!world) world = &loaded.emplace(load_world(name));
     o.emplace(run_trial(*world, objective, seed, tc));
   }
   TrialResult r;
@@ -206,7 +202,8 @@ void bind_sim(py::module_& m) {
       "'csqmi', 'roi_csqmi' or 'oavi', duration in simulated seconds (None: the config's), config None (the "
       "defaults), a study config path or a TrialConfig. Returns (series, summary): the per-second time series "
       "(timeseries.csv) as a dict of float64 arrays t, roi_entropy, map_entropy, x, y, z, yaw, plan_ms, and "
-      "summary.json as a dict. simulate_trial gives the trajectory and the final map too.");
+      "summary.json as a dict. simulate_trial gives the trajectory and the final map too. Like `coexplore "
+      "trial` it runs to the end: Ctrl-C is seen once it returns (other Python threads run meanwhile).");
   m.def("simulate_trial", &simulate_py_trial, py::arg("env"), py::arg("objective"), py::arg("seed"),
         py::arg("duration") = py::none(), py::arg("config") = py::none(),
         "run_trial's trial, with everything it leaves: a TrialResult with the series and summary of run_trial, "

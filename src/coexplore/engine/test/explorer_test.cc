@@ -158,6 +158,7 @@ TEST_F(ExplorerTest, RobotFrameOrPlanBeforeAnyHumanViewIsRefused) {
   EXPECT_THROW(ex.add_robot_frame(0.0, human, pts), std::logic_error);
   EXPECT_THROW(ex.plan(0.0, RobotState::At(kHuman, 0.0)), std::logic_error);
   EXPECT_THROW((void)ex.reference_state(0.0), std::logic_error);
+  for (double t : {NAN, INFINITY, -INFINITY}) EXPECT_THROW((void)ex.reference_state(t), std::invalid_argument) << t;
   EXPECT_EQ(ex.map().counts().unknown, ex.map().num_cells());
 }
 

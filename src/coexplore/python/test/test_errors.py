@@ -127,6 +127,10 @@ def test_calls_out_of_order(ex):
     with pytest.raises(RuntimeError) as e:
         ex.reference_state(0.0)
     one_line(e, "no plan yet")
+    for t in [np.nan, np.inf, -np.inf]:
+        with pytest.raises(ValueError) as e:
+            ex.reference_state(t)
+        one_line(e, "reference_state", "not finite")
     ex.add_human_view(5.0, HUMAN_POSE, points=CLOUD)
     with pytest.raises(ValueError) as e:
         ex.add_human_view(4.0, HUMAN_POSE, points=CLOUD)
@@ -189,6 +193,22 @@ def test_replay_lists_a_recorded_state_beyond_the_bound(cli, tmp_path):
     assert "v_z = 1e+06" in plans["first_invalid_state"], plans
     rows = (tmp_path / "out" / "plans.csv").read_text().splitlines()
     assert rows[1].split(",")[6] == "invalid_state" and "invalid_state" not in "".join(rows[2:]), rows
+
+
+def test_an_engines_config_is_read_only(seen):
+    """Explorer.config and Map.config are copies of what the engine was built
+    with: setting always_update_distance on them would change nothing, so they
+    refuse it (AttributeError); the Config of load_config takes it."""
+    for config in [seen.config, seen.map.config]:
+        assert isinstance(config, coexplore.FrozenConfig) and isinstance(config, coexplore.Config)
+        with pytest.raises(AttributeError, match="always_update_distance"):
+            config.always_update_distance = True
+        assert config.always_update_distance is False
+    config = coexplore.load_config(EXAMPLE / "config.yaml")
+    config.always_update_distance = True
+    ex = coexplore.Explorer(config, "csqmi")
+    assert ex.config.always_update_distance is True
+    assert coexplore.Explorer(ex.config, "csqmi").config.always_update_distance is True  # a FrozenConfig builds too
 
 
 def test_bad_names_and_files(tmp_path):

@@ -17,12 +17,15 @@ STUB = SOURCE_DIR / "src" / "coexplore" / "python" / "coexplore.pyi"
 
 
 def stub_names():
-    """{name: set of member names} for the stub's classes, and its top-level functions."""
+    """{name: set of member names, its stub base classes' included} for the
+    stub's classes, and its top-level functions."""
     tree = ast.parse(STUB.read_text())
     classes, functions = {}, set()
     for node in tree.body:
         if isinstance(node, ast.ClassDef):
             classes[node.name] = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
+            for base in node.bases:
+                classes[node.name] |= classes.get(ast.unparse(base), set())
         elif isinstance(node, ast.FunctionDef):
             functions.add(node.name)
     return classes, functions

@@ -68,6 +68,21 @@ def released(call, attempts=20):
     return False
 
 
+def released_from_the_start(call, attempts=5):
+    """True if the main thread ran within the first half of `call`: a call
+    that holds the GIL through its first part (loading a world) and releases
+    it only for the rest fails every attempt, which `released` cannot tell."""
+    with no_preemption():
+        for _ in range(attempts):
+            t0 = time.perf_counter()
+            w = Worker(call).start()
+            t1 = time.perf_counter()
+            w.join()
+            if t1 - t0 < 0.5 * (time.perf_counter() - t0):
+                return True
+    return False
+
+
 def waits_without_gil(busy, call, attempts=10):
     """True if `call`, made while `busy` holds the engine on another thread,
     waits for it with the GIL released: the main thread runs while `busy` is
@@ -109,6 +124,23 @@ def test_long_calls_release_the_gil(ex):
     cam = coexplore.Camera.d455(10.0, 1)
     assert released(lambda: world.render_depth(world.human_pose, cam))
     assert released(lambda: coexplore.run_trial(world, "csqmi", 0, duration=1.0))
+
+
+def test_run_trial_loads_a_named_world_without_the_gil():
+    def load_cave_then_fail():  # loading the cave takes most of a second, the refused duration nothing
+        with pytest.raises(ValueError, match="duration"):
+            coexplore.run_trial("cave", "csqmi", 0, duration=-1.0)
+    assert released_from_the_start(load_cave_then_fail)
+
+
+def test_map_queries_release_the_gil(ex):
+    m = ex.map
+    rng = np.random.default_rng(0)
+    points = m.origin + rng.uniform(0.0, 1.0, (1_000_000, 3)) * np.array(m.shape) * m.resolution
+    cells = m.world_to_cell(points)
+    assert released(lambda: m.world_to_cell(points))
+    assert released(lambda: m.cell_to_world(cells))
+    assert released(lambda: m.contains(points))
 
 
 def test_a_call_that_raises_is_not_taken_for_released(ex):

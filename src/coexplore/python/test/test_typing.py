@@ -17,7 +17,10 @@ import numpy.typing as npt
 import coexplore
 
 config = coexplore.load_config("config.yaml")
+config.always_update_distance = True
 ex = coexplore.Explorer(config, objective="roi_csqmi")
+again = coexplore.Explorer(ex.config)
+keeps: bool = ex.map.config.always_update_distance
 report = ex.add_human_view(0.0, np.eye(4), points=np.zeros((10, 3), np.float32))
 ex.add_robot_frame(0.1, np.eye(4), depth=np.zeros((48, 64), np.uint16), camera=config.robot_camera)
 plan: coexplore.Plan = ex.plan(0.1, [1.0, 0.0, 1.6], 0.0, velocity=None)
@@ -53,8 +56,9 @@ ex.map.resolution = 0.5
 coexplore.run_trial("single_wall", "oavi", 0, 1.0).map
 name: int = ex.objective
 coexplore.load_world()
+ex.config.always_update_distance = True
 '''
-BAD_LINES = set(range(4, 12))
+BAD_LINES = set(range(4, 13))
 
 
 def check_with_mypy(site, tmp_path):
