@@ -108,7 +108,8 @@ void bind_map(py::module_& m) {
   py::class_<MapData, std::shared_ptr<MapData>>(
       m, "Map",
       "The shared occupancy map: a dense grid of nx x ny x nz cubic cells. The arrays log_odds, roi and "
-      "distance are read-only views of shape (nx, ny, nz) (no copy; they change as frames are fused) in the "
+      "distance are read-only views of shape (nx, ny, nz) (log_odds and distance of the grid's own arrays, "
+      "roi of a byte-per-cell mirror; they change as frames are fused) in the "
       "grid's storage order: x fastest, strides (s, s*nx, s*nx*ny) bytes (Fortran order), so a[ix, iy, iz] is "
       "cell (ix, iy, iz) and a.ravel(order='F') is the C++ array. A view keeps its map (and its Explorer) alive. "
       "A view read while another thread fuses a frame sees the frame half fused; the methods wait for it.")
