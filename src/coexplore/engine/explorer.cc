@@ -98,7 +98,7 @@ void Explorer::check_pose(const Eigen::Isometry3d& pose, const char* call) const
 std::span<const Eigen::Vector3f> Explorer::to_world(const Eigen::Isometry3d& pose,
                                                     std::span<const Eigen::Vector3f> points, PointFrame frame,
                                                     const char* call) {
-  for (size_t i = 0; i < points.size(); ++i) {
+  for (size_t i = 0; i < points.size() && !config_.skip_nonfinite_points; ++i) {
     if (!points[i].allFinite()) {
       throw std::invalid_argument(fmt::format("{}: point {} of {} is not finite", call, i, points.size()));
     }
@@ -113,8 +113,9 @@ std::span<const Eigen::Vector3f> Explorer::to_world(const Eigen::Isometry3d& pos
 FrameReport Explorer::fuse(const Eigen::Isometry3d& pose, std::span<const Eigen::Vector3f> world,
                            const ScanOptions& options, SensorTotals& totals) {
   FrameReport r;
-  r.points = static_cast<int64_t>(world.size());
   r.scan = integrator_.integrate(*map_, pose.translation(), world, options);
+  r.points = static_cast<int64_t>(world.size()) - r.scan.skipped_nonfinite;
+  skipped_nonfinite_ += r.scan.skipped_nonfinite;
   ++totals.frames;
   totals.points += r.points;
   totals.rays += r.scan.rays;
@@ -205,6 +206,7 @@ Plan Explorer::plan(double t, const RobotState& state) {
 }
 
 RobotState Explorer::reference_state(double t) const {
+  if (!std::isfinite(t)) throw std::invalid_argument(fmt::format("reference_state: time stamp is not finite ({})", t));
   if (!committed_) throw std::logic_error("reference_state: no plan yet");
   const double offset = t - committed_t_;
   if (offset <= committed_->duration()) return committed_->state_at(offset);
@@ -234,6 +236,8 @@ nlohmann::json Explorer::stats() const {
                                  human_totals_.no_return);
   j["robot_frames"] = totals_json(robot_totals_.frames, robot_totals_.points, robot_totals_.rays, robot_totals_.hits,
                                   robot_totals_.no_return);
+  j["observations"] = human_totals_.frames + robot_totals_.frames;
+  j["skipped_nonfinite"] = skipped_nonfinite_;
   j["plans"] = plans_;
   return j;
 }
@@ -257,6 +261,7 @@ void Explorer::reset() {
   human_totals_ = {};
   robot_totals_ = {};
   plans_ = 0;
+  skipped_nonfinite_ = 0;
 }
 
 }  // namespace coexplore

@@ -48,7 +48,7 @@ enum class PointFrame {
 
 /// What fusing one frame did.
 struct FrameReport {
-  int64_t points = 0;      ///< points handed to the integrator
+  int64_t points = 0;      ///< finite points fused (scan.skipped_nonfinite counts the others)
   int64_t roi_marked = 0;  ///< cells this view newly marked as ROI (human views only)
   ScanReport scan;
 };
@@ -113,8 +113,9 @@ class Explorer {
                               const DepthCamera& camera);
 
   /// Chooses the next motion from `state` at time t (METHOD.md §8) and commits
-  /// to it. Requires a human view first; `state` must be finite and inside the
-  /// map. Pass reference_state(t) while flying a plan: it carries the
+  /// to it. Requires a human view first; `state` must be finite, inside the
+  /// map and within the start-state bound (PrimitiveLibrary::check_start).
+  /// Pass reference_state(t) while flying a plan: it carries the
   /// accelerations the next primitive starts from. Replan within the chosen
   /// primitive's duration: only that much of the motion was checked.
   Plan plan(double t, const RobotState& state);
@@ -123,7 +124,8 @@ class Explorer {
   const MotionPrimitive* committed() const { return committed_.get(); }
   double committed_since() const { return committed_t_; }
   /// The committed motion's reference state at time t; after its duration,
-  /// its end pose at rest. Throws std::logic_error before the first plan.
+  /// its end pose at rest. Throws std::invalid_argument for a non-finite t,
+  /// std::logic_error before the first plan.
   RobotState reference_state(double t) const;
 
   /// Read access to the shared map and what the engine is made of.
@@ -138,7 +140,10 @@ class Explorer {
   /// The time of the newest input, or nullopt before any.
   std::optional<double> last_time() const;
 
-  /// map_stats_json of the map plus the engine's frame totals.
+  /// The engine's stats.json, what save() writes and every client reports:
+  /// map_stats_json of the map plus objective, the frame totals human_views and
+  /// robot_frames, observations (views + frames fused), skipped_nonfinite
+  /// (points dropped under skip_nonfinite_points) and plans.
   nlohmann::json stats() const;
   /// Writes dir/map.bt, cells.ply and stats.json (stats()) together, as
   /// `coexplore map` does; `extra` keys are merged into stats.json.
@@ -156,8 +161,9 @@ class Explorer {
   void check_time(double t, Stream stream, const char* call) const;
   void check_camera(const DepthCamera& camera, const SensorConfig& sensor, const char* call) const;
   void check_pose(const Eigen::Isometry3d& world_from_camera, const char* call) const;
-  // Checks every point is finite; world-frame points pass through, camera-frame
-  // ones are transformed into world_.
+  // Checks every point is finite (unless skip_nonfinite_points: the integrator
+  // skips and counts them); world-frame points pass through, camera-frame ones
+  // are transformed into world_.
   std::span<const Eigen::Vector3f> to_world(const Eigen::Isometry3d& world_from_camera,
                                             std::span<const Eigen::Vector3f> points, PointFrame frame,
                                             const char* call);
@@ -180,6 +186,7 @@ class Explorer {
   SensorTotals human_totals_, robot_totals_;
   std::vector<Eigen::Vector3f> world_;  // a frame's world-frame points (camera-frame input transformed)
   int64_t plans_ = 0;
+  int64_t skipped_nonfinite_ = 0;
 };
 
 }  // namespace coexplore
