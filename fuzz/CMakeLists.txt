@@ -13,7 +13,7 @@ if(COEXPLORE_FUZZ)
     ${src}/base/config_file.cc ${src}/base/parse_util.cc ${src}/base/atomic_file.cc ${src}/base/simd.cc
     ${src}/sensor/depth_camera.cc ${src}/map/grid_geometry.cc ${src}/map/occupancy_model.cc
     ${src}/io/ply.cc ${src}/io/pcd.cc ${src}/io/depth_png.cc ${src}/io/observation.cc ${src}/io/pose_yaml.cc
-    ${src}/io/config.cc
+    ${src}/io/config.cc ${src}/io/sequence.cc ${src}/io/pose_stream.cc
     ${src}/sim/world.cc ${src}/sim/mesh_io.cc ${src}/sim/triangle_mesh.cc ${src}/sim/builtin_worlds.cc
     ${src}/sim/cave.cc ${src}/sim/ray_scene.cc)
   target_include_directories(coexplore_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/src)
@@ -21,7 +21,7 @@ if(COEXPLORE_FUZZ)
   target_compile_options(coexplore_fuzz_readers PUBLIC -fsanitize=fuzzer-no-link ${sanitizers} -ffp-contract=off)
   target_link_libraries(coexplore_fuzz_readers PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
                         coexplore::stb assimp::assimp embree TBB::tbb)
-  foreach(name ply pcd depth_png observation pose config world obj)
+  foreach(name ply pcd depth_png observation pose config world obj depth_list groundtruth camera)
     add_executable(fuzz_${name} fuzz_main.cc)
     target_compile_definitions(fuzz_${name} PRIVATE COEXPLORE_FUZZ_TARGET="${name}")
     target_link_libraries(fuzz_${name} PRIVATE coexplore_fuzz_readers)

@@ -47,7 +47,9 @@ TEST(FuzzReplay, RegressionInputsAreHandled) {
 
 TEST(FuzzReplay, SeedsAreHandled) {
   enter_scratch_dir();
-  EXPECT_GE(replay("seeds"), 8);  // at least one seed per target
+  size_t count = 0;
+  targets(count);
+  EXPECT_GE(replay("seeds"), int(count));  // at least one seed per target
 }
 
 }  // namespace

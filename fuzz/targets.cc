@@ -1,5 +1,7 @@
 #include "targets.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -8,12 +10,15 @@
 #include <string>
 #include <unistd.h>
 
+#include <fmt/format.h>
+
 #include "coexplore/base/config_file.h"
 #include "coexplore/io/config.h"
 #include "coexplore/io/depth_png.h"
 #include "coexplore/io/observation.h"
 #include "coexplore/io/point_cloud.h"
 #include "coexplore/io/pose_yaml.h"
+#include "coexplore/io/sequence.h"
 #include "coexplore/sim/mesh_io.h"
 #include "coexplore/sim/world.h"
 
@@ -41,8 +46,50 @@ void world(std::string_view b) {
 }
 void obj(std::string_view b) { load_mesh_from_memory(b, "obj"); }
 
-constexpr Target kTargets[] = {{"ply", ply},   {"pcd", pcd},       {"depth_png", depth_png}, {"observation", observation},
-                               {"pose", pose}, {"config", config}, {"world", world},         {"obj", obj}};
+// A promise of an accepted input broken: a finding, as a crash is.
+void require(bool ok, const char* what) {
+  if (ok) return;
+  std::fprintf(stderr, "broken promise: %s\n", what);
+  std::abort();
+}
+
+// depth.txt: the images it may name are the scratch folder's depth/NNNNNN.png.
+void depth_list(std::string_view b) { parse_depth_list(b, "depth.txt", "."); }
+// groundtruth.txt: an accepted stream interpolates to finite unit poses.
+void groundtruth(std::string_view b) {
+  const PoseStream s = parse_groundtruth(b, "groundtruth.txt");
+  for (size_t i = 0; i + 1 < s.size() && i < 64; ++i) {
+    const double a = s.samples()[i].t, c = s.samples()[i + 1].t;
+    const auto p = s.at(a + 0.5 * (c - a), INFINITY);
+    require(p && p->position.allFinite() && std::fabs(p->orientation.norm() - 1.0) < 1e-9, "interpolated pose");
+    s.neighbours(a + 0.5 * (c - a));
+  }
+}
+// camera.yaml: an accepted camera back-projects its deepest return to a finite point.
+void camera(std::string_view b) {
+  const SequenceCamera c = parse_sequence_camera(ConfigFile::from_string(b));
+  const Intrinsics& k = c.intrinsics;
+  const double pixels = double(k.width) * k.height;
+  const int ds = std::max(1, int(std::ceil(std::sqrt(pixels / 4096.0))));  // a few thousand rays
+  const DepthCamera cam(k, 0.0, 65535.0 * c.depth_scale + 1.0, ds);
+  for (const Eigen::Vector3f& r : cam.unit_rays()) require(r.allFinite(), "unit ray");
+  for (double u : {-0.5, k.width - 0.5})
+    for (double v : {-0.5, k.height - 0.5}) {
+      require(cam.back_project(u, v, 65535.0 * c.depth_scale).cast<float>().allFinite(), "deepest corner point");
+    }
+}
+
+constexpr Target kTargets[] = {{"ply", ply},
+                               {"pcd", pcd},
+                               {"depth_png", depth_png},
+                               {"observation", observation},
+                               {"pose", pose},
+                               {"config", config},
+                               {"world", world},
+                               {"obj", obj},
+                               {"depth_list", depth_list},
+                               {"groundtruth", groundtruth},
+                               {"camera", camera}};
 
 std::filesystem::path scratch;
 
@@ -88,6 +135,9 @@ void enter_scratch_dir() {
   std::filesystem::current_path(scratch);
   std::ofstream("room.obj") << "v 0 0 0\nv 4 0 0\nv 4 4 0\nv 0 4 0\nv 0 0 3\nv 4 0 3\n"
                                "f 1 2 3\nf 1 3 4\nf 1 2 6\nf 1 6 5\n";
+  // The images examples/recorded_trial's depth.txt files name (only their presence is read).
+  std::filesystem::create_directory("depth");
+  for (int i = 0; i < 100; ++i) std::ofstream(fmt::format("depth/{:06d}.png", i));
 }
 
 }  // namespace coexplore::fuzz

@@ -10,19 +10,20 @@
 
 namespace coexplore::io_detail {
 
-std::string read_whole_file(const std::filesystem::path& path) {
+std::string file_problem(const std::filesystem::path& path) {
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
-  if (st.type() == std::filesystem::file_type::not_found) {
-    throw std::runtime_error(fmt::format("{}: no such file", path.string()));
-  }
-  if (ec) throw std::runtime_error(fmt::format("{}: cannot open: {}", path.string(), ec.message()));
-  if (st.type() == std::filesystem::file_type::directory) {
-    throw std::runtime_error(fmt::format("{}: is a directory, expected a file", path.string()));
-  }
+  if (st.type() == std::filesystem::file_type::not_found) return "no such file";
+  if (ec) return "cannot open: " + ec.message();
+  if (st.type() == std::filesystem::file_type::directory) return "is a directory, expected a file";
   // A device or a pipe has no size to bound a read by (/dev/zero never ends).
-  if (st.type() != std::filesystem::file_type::regular) {
-    throw std::runtime_error(fmt::format("{}: is not a regular file", path.string()));
+  if (st.type() != std::filesystem::file_type::regular) return "is not a regular file";
+  return {};
+}
+
+std::string read_whole_file(const std::filesystem::path& path) {
+  if (const std::string problem = file_problem(path); !problem.empty()) {
+    throw std::runtime_error(fmt::format("{}: {}", path.string(), problem));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));

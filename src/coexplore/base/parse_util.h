@@ -21,8 +21,13 @@ namespace coexplore::io_detail {
 static_assert(std::endian::native == std::endian::little,
               "the binary readers assume a little-endian host");
 
+/// Why `path` cannot be read as a whole file, in the system's words ("no such
+/// file", "cannot open: Too many levels of symbolic links", "is a directory,
+/// expected a file", "is not a regular file"); empty for a regular file.
+std::string file_problem(const std::filesystem::path& path);
+
 /// The whole file; throws std::runtime_error "PATH: problem", the problem being
-/// the system's (no such file, too many levels of symbolic links, ...).
+/// file_problem's or the read's.
 std::string read_whole_file(const std::filesystem::path& path);
 
 /// Reads `path` whole and returns parse(bytes); a std::invalid_argument from

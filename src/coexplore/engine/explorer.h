@@ -123,7 +123,8 @@ class Explorer {
   const MotionPrimitive* committed() const { return committed_.get(); }
   double committed_since() const { return committed_t_; }
   /// The committed motion's reference state at time t; after its duration,
-  /// its end pose at rest. Throws std::logic_error before the first plan.
+  /// its end pose at rest. Throws std::logic_error before the first plan,
+  /// std::invalid_argument for a time that is not finite.
   RobotState reference_state(double t) const;
 
   /// Read access to the shared map and what the engine is made of.

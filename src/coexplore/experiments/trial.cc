@@ -41,6 +41,9 @@ TrialConfig TrialConfig::PaperHw() {
   return c;
 }
 
+// 10^9 mapping steps: 3 years of simulated time at 10 Hz.
+constexpr double kMaxTrialSteps = 1e9;
+
 void TrialConfig::validate() const {
   if (!(resolution >= 0.0 && std::isfinite(resolution))) {
     throw std::invalid_argument(fmt::format("trial resolution must be >= 0, got {}", resolution));
@@ -61,6 +64,17 @@ void TrialConfig::validate() const {
   human_sim.validate();
   objective.validate();
   planner.validate();
+  // The trial loop counts whole mapping steps: at least one, and a count llround can hold.
+  const double steps = duration_s * planner.mapping_rate_hz;
+  if (!(steps >= 1.0 && steps <= kMaxTrialSteps)) {
+    throw std::invalid_argument(fmt::format("trial duration {} s is {} mapping steps at {} Hz (from 1 to {:.0e})",
+                                            duration_s, steps, planner.mapping_rate_hz, kMaxTrialSteps));
+  }
+  // At most one view per mapping step: a shorter interval would schedule views without end.
+  if (human_view_interval_s > 0.0 && human_view_interval_s < planner.mapping_period()) {
+    throw std::invalid_argument(fmt::format("human_view_interval_s {} is shorter than a mapping period ({} s)",
+                                            human_view_interval_s, planner.mapping_period()));
+  }
   const double ratio = planner.mapping_rate_hz / planner.planning_rate_hz;
   if (std::fabs(ratio - std::round(ratio)) > 1e-9 || std::fabs(planner.mapping_rate_hz - std::round(planner.mapping_rate_hz)) > 1e-9) {
     throw std::invalid_argument(fmt::format(
@@ -177,6 +191,7 @@ void TrialRun::schedule_views() {
   const HumanWalk& walk = config_.walk_for(world_.name);
   if (!walk.empty()) {
     walk_.emplace(walk, world_.human_pose);
+    walk_->check_inside(world_.box);
     walk_->check_clear(scene_, kHumanClearance);
   }
   view_steps_ = {0};

@@ -36,6 +36,11 @@ PoseStream::PoseStream(std::vector<StampedPose> samples) : samples_(std::move(sa
       throw std::invalid_argument(fmt::format("pose {}: time stamp {} is not later than the one before ({})",
                                               i, t, samples_[i - 1].t));
     }
+    // at() divides by the difference of neighbouring stamps.
+    if (i > 0 && !std::isfinite(t - samples_[i - 1].t)) {
+      throw std::invalid_argument(
+          fmt::format("pose {}: time stamp {} is too far from the one before ({})", i, t, samples_[i - 1].t));
+    }
   }
 }
 

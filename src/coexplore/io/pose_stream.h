@@ -39,7 +39,8 @@ class PoseStream {
  public:
   PoseStream() = default;
   /// Throws std::invalid_argument naming the first sample whose stamp is not
-  /// finite or not later than the one before.
+  /// finite, not later than the one before or too far from it (an infinite
+  /// difference).
   explicit PoseStream(std::vector<StampedPose> samples);
 
   const std::vector<StampedPose>& samples() const { return samples_; }

@@ -15,23 +15,17 @@ namespace coexplore {
 namespace fs = std::filesystem;
 
 void SequenceCamera::validate() const {
-  const Intrinsics& k = intrinsics;
-  if (k.width <= 0 || k.height <= 0) {
-    throw std::invalid_argument(fmt::format("image size must be positive, got {}x{}", k.width, k.height));
-  }
-  if (!(k.fx > 0 && k.fy > 0 && std::isfinite(k.fx) && std::isfinite(k.fy))) {
-    throw std::invalid_argument(fmt::format("fx and fy must be positive, got {} and {}", k.fx, k.fy));
-  }
-  if (!(std::isfinite(k.cx) && std::isfinite(k.cy))) {
-    throw std::invalid_argument(fmt::format("cx and cy must be finite, got {} and {}", k.cx, k.cy));
-  }
-  if (!(depth_scale > 0 && std::isfinite(depth_scale))) {
-    throw std::invalid_argument(fmt::format("depth_scale must be positive (metres per unit), got {}", depth_scale));
+  check_intrinsics(intrinsics);
+  // A 16-bit unit longer than a metre (65 km of range) is no depth camera's.
+  if (!(depth_scale > 0 && depth_scale <= 1.0)) {
+    throw std::invalid_argument(fmt::format("depth_scale must be positive, at most 1 m per unit, got {}", depth_scale));
   }
 }
 
-SequenceCamera read_sequence_camera(const fs::path& file) {
-  const ConfigSection s = ConfigFile(file).top_level();
+SequenceCamera read_sequence_camera(const fs::path& file) { return parse_sequence_camera(ConfigFile(file)); }
+
+SequenceCamera parse_sequence_camera(const ConfigFile& file) {
+  const ConfigSection s = file.top_level();
   s.check_keys({"width", "height", "fx", "fy", "cx", "cy", "depth_scale"});
   SequenceCamera c;
   c.intrinsics.width = s.required<int>("width");
@@ -62,7 +56,7 @@ struct TextLine {
   std::vector<std::string_view> words;
 };
 
-std::vector<TextLine> read_lines(const std::string& text) {
+std::vector<TextLine> read_lines(std::string_view text) {
   std::vector<TextLine> out;
   size_t pos = 0;
   int number = 0;
@@ -80,7 +74,12 @@ double parse_number(std::string_view token, const char* what) {
   double v = 0.0;
   const char* end = token.data() + token.size();
   const auto [ptr, ec] = std::from_chars(token.data(), end, v);
-  if (ec != std::errc() || ptr != end) throw std::invalid_argument(fmt::format("{} '{}' is not a number", what, token));
+  if (ec == std::errc::result_out_of_range && ptr == end) {
+    throw std::invalid_argument(fmt::format("{} '{}' is beyond the range of a double", what, token));
+  }
+  if (ec != std::errc() || ptr != end) {
+    throw std::invalid_argument(fmt::format("{} '{}' is not a number", what, io_detail::printable(token)));
+  }
   if (!std::isfinite(v)) throw std::invalid_argument(fmt::format("{} is not finite ({})", what, token));
   return v;
 }
@@ -94,13 +93,21 @@ void check_later(const fs::path& file, int line, double t, double before) {
     fail_at(file, line,
             fmt::format("time stamp {} is not later than the one before ({}): stamps must increase", t, before));
   }
+  // Interpolating between the two divides by their difference.
+  if (!std::isfinite(t - before)) {
+    fail_at(file, line, fmt::format("time stamp {} is too far from the one before ({})", t, before));
+  }
 }
 
 }  // namespace
 
 std::vector<StampedRow> read_stamped_table(const fs::path& file, std::span<const char* const> fields) {
+  return parse_stamped_table(io_detail::read_whole_file(file), file, fields);
+}
+
+std::vector<StampedRow> parse_stamped_table(std::string_view text, const fs::path& file,
+                                            std::span<const char* const> fields) {
   std::vector<StampedRow> rows;
-  const std::string text = io_detail::read_whole_file(file);  // the lines' words view it
   for (const TextLine& l : read_lines(text)) {
     if (l.words.size() != fields.size()) {
       fail_at(file, l.number,
@@ -118,12 +125,10 @@ std::vector<StampedRow> read_stamped_table(const fs::path& file, std::span<const
   return rows;
 }
 
-namespace {
-
-PoseStream read_groundtruth(const fs::path& file) {
+PoseStream parse_groundtruth(std::string_view text, const fs::path& file) {
   static const char* const kFields[] = {"timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
   std::vector<StampedPose> poses;
-  for (const StampedRow& r : read_stamped_table(file, kFields)) {
+  for (const StampedRow& r : parse_stamped_table(text, file, kFields)) {
     const std::vector<double>& v = r.values;
     try {
       poses.push_back(make_stamped_pose(v[0], {v[1], v[2], v[3]}, v[4], v[5], v[6], v[7]));
@@ -135,9 +140,8 @@ PoseStream read_groundtruth(const fs::path& file) {
   return PoseStream(std::move(poses));
 }
 
-std::vector<DepthEntry> read_depth_list(const fs::path& file, const fs::path& dir) {
+std::vector<DepthEntry> parse_depth_list(std::string_view text, const fs::path& file, const fs::path& dir) {
   std::vector<DepthEntry> frames;
-  const std::string text = io_detail::read_whole_file(file);  // the lines' words view it
   for (const TextLine& l : read_lines(text)) {
     if (l.words.size() != 2) {
       fail_at(file, l.number, fmt::format("expected 'timestamp filename', got {} fields", l.words.size()));
@@ -150,16 +154,22 @@ std::vector<DepthEntry> read_depth_list(const fs::path& file, const fs::path& di
       fail_at(file, l.number, err.what());
     }
     if (!frames.empty()) check_later(file, l.number, e.t, frames.back().t);
-    e.file = dir / fs::path(std::string(l.words[1]));
-    std::error_code ec;
-    if (!fs::is_regular_file(e.file, ec)) fail_at(file, l.number, fmt::format("{}: no such image", e.file.string()));
+    const fs::path name(std::string(l.words[1]));
+    // dir / "/x" would drop the sequence folder without a word.
+    if (name.is_absolute()) {
+      fail_at(file, l.number,
+              fmt::format("image '{}' is an absolute path: name it relative to the sequence folder",
+                          io_detail::escape_control(name.string())));
+    }
+    e.file = dir / name;
+    if (const std::string problem = io_detail::file_problem(e.file); !problem.empty()) {
+      fail_at(file, l.number, fmt::format("image {}: {}", io_detail::escape_control(e.file.string()), problem));
+    }
     frames.push_back(std::move(e));
   }
   if (frames.empty()) throw std::runtime_error(fmt::format("{}: lists no depth image", file.string()));
   return frames;
 }
-
-}  // namespace
 
 Sequence read_sequence(const fs::path& dir) {
   std::error_code ec;
@@ -169,8 +179,8 @@ Sequence read_sequence(const fs::path& dir) {
   Sequence s;
   s.dir = dir;
   s.camera = read_sequence_camera(dir / "camera.yaml");
-  s.poses = read_groundtruth(dir / "groundtruth.txt");
-  s.frames = read_depth_list(dir / "depth.txt", dir);
+  s.poses = parse_groundtruth(io_detail::read_whole_file(dir / "groundtruth.txt"), dir / "groundtruth.txt");
+  s.frames = parse_depth_list(io_detail::read_whole_file(dir / "depth.txt"), dir / "depth.txt", dir);
   return s;
 }
 

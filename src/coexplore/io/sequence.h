@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "coexplore/io/pose_stream.h"
@@ -23,17 +24,22 @@
 
 namespace coexplore {
 
+class ConfigFile;
+
 /// camera.yaml: the intrinsics of the images and their depth unit.
 struct SequenceCamera {
   Intrinsics intrinsics;
   double depth_scale = 0.0002;  ///< metres per unit
 
-  /// Throws std::invalid_argument naming the bad value.
+  /// Throws std::invalid_argument naming the bad value: intrinsics that
+  /// check_intrinsics refuses, a depth_scale outside (0, 1].
   void validate() const;
 };
 
 /// Reads camera.yaml (strict keys, every key required); errors name the file and key.
 SequenceCamera read_sequence_camera(const std::filesystem::path& file);
+/// camera.yaml's keys from a file already parsed (read_sequence_camera's rules).
+SequenceCamera parse_sequence_camera(const ConfigFile& file);
 /// camera.yaml's text, each number the shortest that reads back exactly (a reader gets `camera` back).
 std::string sequence_camera_yaml(const SequenceCamera& camera);
 
@@ -58,8 +64,9 @@ struct Sequence {
 };
 
 /// Reads and checks a sequence folder: every file present, every line well
-/// formed (numbers finite, stamps strictly increasing, quaternions unit to
-/// 1%), every image depth.txt names present. Throws std::runtime_error
+/// formed (numbers finite, stamps strictly increasing with finite
+/// differences, quaternions unit to 1%), every image depth.txt names a
+/// regular file under the folder (a relative name). Throws std::runtime_error
 /// "FILE:LINE: problem" on the first fault.
 Sequence read_sequence(const std::filesystem::path& dir);
 
@@ -75,6 +82,15 @@ struct StampedRow {
 /// stamp, is later than the line before's. Throws std::runtime_error
 /// "FILE:LINE: problem" on the first fault.
 std::vector<StampedRow> read_stamped_table(const std::filesystem::path& file, std::span<const char* const> fields);
+/// read_stamped_table on the text of `file` (named in messages), already read.
+std::vector<StampedRow> parse_stamped_table(std::string_view text, const std::filesystem::path& file,
+                                            std::span<const char* const> fields);
+/// groundtruth.txt's poses from its text (read_sequence's rules; `file` names it).
+PoseStream parse_groundtruth(std::string_view text, const std::filesystem::path& file);
+/// depth.txt's entries from its text (read_sequence's rules), the images
+/// resolved against `dir`; `file` names it in messages.
+std::vector<DepthEntry> parse_depth_list(std::string_view text, const std::filesystem::path& file,
+                                         const std::filesystem::path& dir);
 
 /// depth / scale rounded to the nearest unit, 0 for no return (0 or not finite).
 /// Throws std::invalid_argument for a depth beyond 65535 units.

@@ -28,13 +28,20 @@ bool holds(const py::array& a) {
   return a.dtype().kind() == py::dtype::of<T>().kind() && a.dtype().itemsize() == py::ssize_t(sizeof(T));
 }
 
-// obj as an array; anything numpy cannot take as an array is a ValueError too.
+// obj as an array; anything numpy cannot take as an array (a ragged list) is
+// a ValueError too. py::array::ensure reports that with a null array, which
+// must never be used.
 py::array as_array(py::handle obj, const char* what) {
+  py::array a;
   try {
-    return py::array::ensure(obj);
+    a = py::array::ensure(obj);
   } catch (const py::error_already_set&) {
   }
-  throw std::invalid_argument(fmt::format("{}: not an array", what));
+  if (!a) {
+    throw std::invalid_argument(fmt::format("{}: a {} that numpy cannot make an array of (ragged?)", what,
+                                            py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>()));
+  }
+  return a;
 }
 
 // A real-valued array of `shape` as float64 (C order).

@@ -26,12 +26,13 @@ find_path(COEXPLORE_ROS_INCLUDE_ROOT ros/serialization.h REQUIRED)
 set(COEXPLORE_ROS_CXX20_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/cxx20_include)
 coexplore_ros_cxx20_headers(${COEXPLORE_ROS_CXX20_INCLUDE} ${COEXPLORE_ROS_INCLUDE_ROOT})
 
-add_library(coexplore_ros STATIC image_conversions.cc plan_conversions.cc bag_frames.cc)
+find_package(BZip2 REQUIRED)  # bag_check decompresses bz2 chunks as rosbag does (libbz2-dev: a rosbag dependency)
+add_library(coexplore_ros STATIC image_conversions.cc plan_conversions.cc bag_frames.cc bag_check.cc)
 target_include_directories(coexplore_ros BEFORE PUBLIC ${COEXPLORE_ROS_CXX20_INCLUDE})
 target_compile_options(coexplore_ros PRIVATE -Wall -Wextra -ffp-contract=off)
 target_include_directories(coexplore_ros SYSTEM PUBLIC ${COEXPLORE_ROSBAG_INCLUDES})
 target_link_libraries(coexplore_ros PUBLIC coexplore_ros_core PkgConfig::COEXPLORE_ROS1
-  ${COEXPLORE_ROSBAG_STORAGE} ${COEXPLORE_CONSOLE_BRIDGE})
+  ${COEXPLORE_ROSBAG_STORAGE} ${COEXPLORE_CONSOLE_BRIDGE} BZip2::BZip2)
 
 # The nodes are built into a ROS package folder in the build tree, so that
 # roslaunch finds them with ROS_PACKAGE_PATH=<build>/ros_package.

@@ -1,15 +1,21 @@
 #include "coexplore/sensor/depth_camera.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fmt/format.h>
 #include <stdexcept>
 
 namespace coexplore {
 
-DepthCamera::DepthCamera(const Intrinsics& k, double min_range, double max_range, int downsample)
-    : k_(k), min_range_(min_range), max_range_(max_range), ds_(downsample) {
+void check_intrinsics(const Intrinsics& k) {
   if (k.width <= 0 || k.height <= 0) {
     throw std::invalid_argument(fmt::format("camera size must be positive, got {}x{}", k.width, k.height));
+  }
+  if (k.width > kMaxCameraSide || k.height > kMaxCameraSide ||
+      static_cast<int64_t>(k.width) * k.height > kMaxCameraPixels) {
+    throw std::invalid_argument(fmt::format("camera size {}x{} is beyond {} a side or {} pixels", k.width, k.height,
+                                            kMaxCameraSide, kMaxCameraPixels));
   }
   if (!(k.fx > 0 && k.fy > 0 && std::isfinite(k.fx) && std::isfinite(k.fy))) {
     throw std::invalid_argument(fmt::format("focal lengths must be positive, got fx {} fy {}", k.fx, k.fy));
@@ -17,6 +23,22 @@ DepthCamera::DepthCamera(const Intrinsics& k, double min_range, double max_range
   if (!(std::isfinite(k.cx) && std::isfinite(k.cy))) {
     throw std::invalid_argument("principal point is not finite");
   }
+  // A pinhole image spans less than 180 degrees: a ray near 90 degrees (a
+  // focal length of a few millipixels, a principal point far off the image)
+  // would back-project depths to points at infinity.
+  const double tan_limit = std::tan(kMaxRayAngleDeg * M_PI / 180.0);
+  const double sx = std::max(std::fabs(-0.5 - k.cx), std::fabs(k.width - 0.5 - k.cx)) / k.fx;
+  const double sy = std::max(std::fabs(-0.5 - k.cy), std::fabs(k.height - 0.5 - k.cy)) / k.fy;
+  if (!(sx <= tan_limit && sy <= tan_limit)) {
+    throw std::invalid_argument(fmt::format(
+        "an image corner lies {:.4g} degrees off the optical axis (at most {}): fx {} fy {} cx {} cy {} for {}x{}",
+        std::atan(std::max(sx, sy)) * 180.0 / M_PI, kMaxRayAngleDeg, k.fx, k.fy, k.cx, k.cy, k.width, k.height));
+  }
+}
+
+DepthCamera::DepthCamera(const Intrinsics& k, double min_range, double max_range, int downsample)
+    : k_(k), min_range_(min_range), max_range_(max_range), ds_(downsample) {
+  check_intrinsics(k);
   if (!(min_range >= 0 && max_range > min_range && std::isfinite(max_range))) {
     throw std::invalid_argument(
         fmt::format("camera range must satisfy 0 <= min < max, got [{}, {}]", min_range, max_range));

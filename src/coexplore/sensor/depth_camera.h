@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -31,11 +32,23 @@ struct Intrinsics {
   double fx = 0, fy = 0, cx = 0, cy = 0;
 };
 
+/// Limits of check_intrinsics: a side, the pixel count (so that a pixel index
+/// fits an int) and the angle of a corner ray off the optical axis.
+inline constexpr int kMaxCameraSide = 65536;
+inline constexpr int64_t kMaxCameraPixels = int64_t{1} << 28;
+inline constexpr double kMaxRayAngleDeg = 89.9;
+
+/// Throws std::invalid_argument naming the bad value unless `k` is a pinhole
+/// camera: sizes in [1, kMaxCameraSide] with at most kMaxCameraPixels pixels,
+/// positive finite focal lengths, a finite principal point, and every pixel
+/// ray within kMaxRayAngleDeg of the optical axis.
+void check_intrinsics(const Intrinsics& k);
+
 /// A depth camera: intrinsics, min/max range and a downsampling factor k
 /// (every k-th pixel in both axes is used).
 class DepthCamera {
  public:
-  /// Throws std::invalid_argument for non-positive sizes, focal lengths,
+  /// Throws std::invalid_argument for intrinsics check_intrinsics refuses,
   /// ranges (min < max required) or downsampling.
   DepthCamera(const Intrinsics& intrinsics, double min_range, double max_range, int downsample = 1);
   /// Intrinsics from horizontal/vertical field of view (radians), centred principal point.

@@ -42,8 +42,12 @@ HumanPath::HumanPath(const HumanWalk& walk, const Eigen::Isometry3d& start)
 
 Eigen::Isometry3d HumanPath::pose_at(double t) const {
   if (!(t >= 0.0 && std::isfinite(t))) throw std::invalid_argument(fmt::format("walk time must be >= 0, got {}", t));
-  if (t == 0.0 || points_.size() == 1) return start_;
-  const double s = std::min(t * speed_, length());
+  if (t == 0.0) return start_;
+  return pose_at_arc(std::min(t * speed_, length()));
+}
+
+Eigen::Isometry3d HumanPath::pose_at_arc(double s) const {
+  if (points_.size() == 1) return start_;
   // The segment [k, k + 1] holding arc length s.
   size_t k = static_cast<size_t>(std::upper_bound(cumulative_.begin(), cumulative_.end(), s) - cumulative_.begin());
   k = std::min(k, points_.size() - 1) - 1;
@@ -60,12 +64,31 @@ Eigen::Isometry3d HumanPath::pose_at(double t) const {
   return pose;
 }
 
+void HumanPath::check_inside(const Eigen::AlignedBox3d& box) const {
+  for (size_t i = 1; i < points_.size(); ++i) {
+    if (!box.contains(points_[i])) {
+      const Eigen::Vector3d& p = points_[i];
+      throw std::invalid_argument(fmt::format(
+          "waypoint {} ({:.6g}, {:.6g}) at head height {:.6g} lies outside the world's box [{:.6g}, {:.6g}] x "
+          "[{:.6g}, {:.6g}] x [{:.6g}, {:.6g}]",
+          i - 1,
+          p.x(), p.y(), p.z(), box.min().x(), box.max().x(), box.min().y(), box.max().y(), box.min().z(),
+          box.max().z()));
+    }
+  }
+}
+
 void HumanPath::check_clear(const RayScene& scene, double radius) const {
   constexpr double kStep = 0.05;
+  // One sample per 5 cm: a walk of 10^15 m would take decades (check_inside bounds it).
+  constexpr double kMaxLength = 1e6;
+  if (!(length() <= kMaxLength)) {
+    throw std::invalid_argument(fmt::format("the human's walk is {:.3g} m long, more than {:.0f} m", length(), kMaxLength));
+  }
   const int64_t n = static_cast<int64_t>(std::ceil(length() / kStep));
   for (int64_t i = 0; i <= n; ++i) {
     const double s = std::min(length(), static_cast<double>(i) * kStep);
-    const Eigen::Vector3d p = pose_at(s / speed_).translation();
+    const Eigen::Vector3d p = pose_at_arc(s).translation();
     if (scene.sphere_contact(p, radius)) {
       throw std::invalid_argument(fmt::format(
           "the human's walk passes within {} m of the world's geometry at ({:.2f}, {:.2f}, {:.2f}), {:.2f} m along it",

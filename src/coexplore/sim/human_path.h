@@ -49,8 +49,12 @@ class HumanPath {
   /// Seconds the walk takes (0 when standing still).
   double duration() const { return length() / speed_; }
   /// Throws std::invalid_argument naming the first point of the path (sampled
-  /// every 5 cm) whose sphere of `radius` touches the world: a walk through a wall.
+  /// every 5 cm) whose sphere of `radius` touches the world: a walk through a
+  /// wall; or a path longer than 1000 km.
   void check_clear(const RayScene& scene, double radius) const;
+  /// Throws std::invalid_argument naming the first waypoint outside `box`
+  /// (the world's, which the map spans): the engine could not fuse a view there.
+  void check_inside(const Eigen::AlignedBox3d& box) const;
 
  private:
   Eigen::Isometry3d start_;
@@ -59,6 +63,9 @@ class HumanPath {
   HeadYaw yaw_;
   std::vector<Eigen::Vector3d> points_;
   std::vector<double> cumulative_;  // path length at each point
+
+  // The head camera after walking arc length s in [0, length()].
+  Eigen::Isometry3d pose_at_arc(double s) const;
 };
 
 }  // namespace coexplore

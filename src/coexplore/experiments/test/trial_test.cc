@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "coexplore/map/roi_frustum.h"
@@ -42,25 +43,61 @@ TEST(TrialTest, ShortTrialIsSafeAndReducesEntropy) {
   }
 }
 
-// A trial that must collide: a 0.3 m sensor (the wall is seen only once it is
-// closer than the robot can turn away) with unknown space flown as free. The
-// count is each mapping step whose robot sphere touches the mesh, recounted
-// here from the trajectory; with unknown space blocked the same robot is safe.
+// Distance from p to the solid box [lo, hi] (0 inside it).
+double distance_to_box(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).norm();
+}
+
+// A trial that must collide, by construction. single_wall's block spans
+// x in [-3, 3], y in [-5.2, -4.8], 4 m high; every start lies within 2 m of
+// the human (0, -9) and faces +y, so straight, level flight from any start
+// runs into the block's face. The human sees 3 m (free space only, never the
+// block) and the robot's sensor 0.3 m, 0.7 m less than its 1 m radius; the
+// one forward primitive flies straight and level, unknown space taken as
+// free. The trial lasts until the robot has flown at least 0.15 m and at most
+// 0.6 m past its first contact (v_max after a 0.5 s blend from rest), so its
+// sensor never sees the block: no cell of the map ever blocks the line. The
+// count is checked against a recount of the trajectory by hand geometry (the
+// block and the room's inner walls). With unknown space blocked the robot may
+// only enter what the human saw free and never touches.
 TEST(TrialTest, UnknownFlownAsFreeBehindAShortSensorCollidesAndIsCounted) {
   const World world = load_world("single_wall");
-  TrialConfig c = short_config(40);  // the first contact comes at 30.5 s
+  const RayScene scene(world.mesh);
+  TrialConfig c = short_config(1);
+  c.human.camera = DepthCamera::D455(3.0, 4);
   c.robot.camera = DepthCamera::D455(0.3, 2, 0.05);
   c.objective.max_range = 0.3;
+  c.planner.primitives.yaw_rates = {0.0};
+  c.planner.primitives.vertical_speeds = {0.0};
+  c.planner.when_uninformative = UninformativePolicy::kStraight;
   c.planner.collision.unknown = UnknownPolicy::kFree;
+  c.planner.collision.robot_radius = 1.0;
   c.planner.collision.safety_margin = 0.0;
-  const TrialOutcome o = run_trial(world, "csqmi", 1, c);
-  const RayScene scene(world.mesh);
-  int64_t touching = 0;
-  for (size_t k = 1; k < o.trajectory.size(); ++k) {
-    touching += scene.sphere_contact(o.trajectory[k].cast<double>(), c.planner.collision.robot_radius);
+  const double r = c.planner.collision.robot_radius, v = c.planner.primitives.v_max;
+  const Eigen::Vector3d block_lo(-3.0, -5.2, 0.15), block_hi(3.0, -4.8, 4.15);
+  const Eigen::Vector3d room_lo(-14.85, -14.85, 0.15), room_hi(14.85, 14.85, 9.85);
+  for (uint64_t seed : {1, 2}) {
+    const Eigen::Vector3d start = trial_start_position(world, scene, seed, c);
+    const double to_contact = block_lo.y() - r - start.y();
+    c.duration_s = std::ceil(10.0 * ((to_contact + 0.15) / v + c.planner.primitives.blend_time)) / 10.0;
+    const TrialOutcome o = run_trial(world, "csqmi", seed, c);
+    int64_t touching = 0;
+    std::optional<Eigen::Vector3d> first;
+    for (size_t k = 1; k < o.trajectory.size(); ++k) {
+      const Eigen::Vector3d p = o.trajectory[k].cast<double>();
+      const double to_room = (p - room_lo).cwiseMin(room_hi - p).minCoeff();
+      if (distance_to_box(p, block_lo, block_hi) <= r || to_room <= r) {
+        ++touching;
+        if (!first) first = p;
+      }
+    }
+    ASSERT_TRUE(first) << "seed " << seed << ": the robot never touched the block";
+    EXPECT_NEAR(first->y(), block_lo.y() - r, 0.08) << "seed " << seed << ": first contact at the face";
+    EXPECT_NEAR(first->x(), start.x(), 1e-3) << "seed " << seed << ": straight ahead";
+    EXPECT_LE(o.trajectory.back().y(), block_lo.y() - 0.3) << "seed " << seed << ": the sensor never reached it";
+    EXPECT_EQ(o.summary.collisions, touching) << "seed " << seed;
+    EXPECT_GE(o.summary.collisions, 2) << "seed " << seed;  // 0.15 m past contact: two 7.5 cm steps
   }
-  EXPECT_GT(o.summary.collisions, 0);
-  EXPECT_EQ(o.summary.collisions, touching);
   c.planner.collision.unknown = UnknownPolicy::kBlocked;
   EXPECT_EQ(run_trial(world, "csqmi", 1, c).summary.collisions, 0);
 }
@@ -259,6 +296,34 @@ TEST(TrialTest, AMovingHumanSendsViewsAlongTheWalk) {
   EXPECT_FALSE(still.summary.extra.contains("human_views"));
   EXPECT_EQ(still.plans.size(), 3u);
   EXPECT_EQ(still.plans[1].t, 1.0);
+}
+
+// Configs the trial loop cannot run are refused before it starts: a duration
+// of no whole mapping step (once a summary of 1e-300 s), one whose step count
+// overflows (1e300 s once ran no step and claimed the duration), a view
+// interval shorter than a step (1e-300 s once scheduled views for ever), a
+// walk leaving the world (once sampled for decades in an open world).
+TEST(TrialTest, ConfigsTheLoopCannotRunAreRefusedBeforeItStarts) {
+  auto error_of = [](const TrialConfig& c) {
+    try {
+      run_trial(load_world("single_wall"), "oavi", 1, c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  TrialConfig c = short_config(1e300);
+  EXPECT_EQ(error_of(c), "trial duration 1e+300 s is 1e+301 mapping steps at 10 Hz (from 1 to 1e+09)");
+  c.duration_s = 1e-300;
+  EXPECT_EQ(error_of(c).find("trial duration 1e-300 s is 1e-299 mapping steps"), 0u);
+  c.duration_s = 2;
+  c.human_view_interval_s = 1e-300;
+  EXPECT_EQ(error_of(c), "human_view_interval_s 1e-300 is shorter than a mapping period (0.1 s)");
+  c.human_view_interval_s = 0;
+  HumanWalk far;
+  far.waypoints = {{-4, -6.5}, {1e15, 0}};
+  c.human_walks[""] = far;
+  EXPECT_EQ(error_of(c).find("waypoint 1 (1e+15, 0) at head height"), 0u) << error_of(c);
 }
 
 }  // namespace

@@ -74,6 +74,15 @@ TEST(PoseStream, RejectsUnsortedRepeatedAndNonFiniteStamps) {
   StampedPose bad = sample(2.0, {0, 0, 0}, about_z(0));
   bad.t = NAN;
   EXPECT_THROW(PoseStream({bad}), std::invalid_argument);
+  // Stamps whose difference overflows: halfway between them would interpolate to NaN.
+  try {
+    PoseStream({sample(-1.7e308, {0, 0, 0}, about_z(0)), sample(1.7e308, {1, 0, 0}, about_z(0))});
+    ADD_FAILURE() << "stamps 3.4e308 apart accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "pose 1: time stamp 1.7e+308 is too far from the one before (-1.7e+308)");
+  }
+  const PoseStream wide({sample(-8e307, {0, 0, 0}, about_z(0)), sample(8e307, {2, 0, 0}, about_z(0))});
+  EXPECT_EQ(wide.at(0.0, INFINITY)->position, Eigen::Vector3d(1, 0, 0));
 }
 
 TEST(MakeStampedPose, NormalisesRoundedQuaternionsAndRejectsBadOnes) {

@@ -128,7 +128,17 @@ INSTANTIATE_TEST_SUITE_P(
         Broken{"depth.txt", "10.0 depth/a.png\n10.0 depth/b.png\n", "depth.txt:2: time stamp 10 is not later"},
         Broken{"groundtruth.txt", "1 0 0 0 0 0 0 1\n0.5 0 0 0 0 0 0 1\n", "groundtruth.txt:2: time stamp 0.5"},
         Broken{"depth.txt", "10.0 depth/missing.png\n", "depth.txt:1: "},
-        Broken{"depth.txt", "10.0 depth/missing.png\n", "missing.png: no such image"},
+        Broken{"depth.txt", "10.0 depth/missing.png\n", "depth.txt:1: image "},
+        Broken{"depth.txt", "10.0 depth/missing.png\n", "missing.png: no such file"},
+        Broken{"depth.txt", "10.0 depth\n", "depth.txt:1: image "},
+        Broken{"depth.txt", "10.0 depth\n", "depth: is a directory"},
+        Broken{"depth.txt", "10.0 /etc/passwd\n", "depth.txt:1: image '/etc/passwd' is an absolute path"},
+        Broken{"depth.txt", "10.0 depth/a\x01.png\n", "depth/a\\x01.png: no such file"},
+        Broken{"depth.txt", "1\x02\xff depth/a.png\n", "depth.txt:1: timestamp '1\\x02\\xff' is not a number"},
+        Broken{"depth.txt", "-1.7e308 depth/a.png\n1.7e308 depth/b.png\n", "depth.txt:2: time stamp 1.7e+308 is too far"},
+        Broken{"groundtruth.txt", "-1.7e308 0 0 0 0 0 0 1\n1.7e308 0 0 0 0 0 0 1\n",
+               "groundtruth.txt:2: time stamp 1.7e+308 is too far from the one before (-1.7e+308)"},
+        Broken{"groundtruth.txt", "1 0 0 0 0 0 0 1\n1e400 0 0 0 0 0 0 1\n", "groundtruth.txt:2: timestamp '1e400' is beyond the range"},
         Broken{"depth.txt", "abc depth/a.png\n", "depth.txt:1: timestamp 'abc' is not a number"},
         Broken{"depth.txt", "10.0\n", "depth.txt:1: expected 'timestamp filename', got 1 fields"},
         Broken{"depth.txt", "# nothing\n", "lists no depth image"},
@@ -141,7 +151,17 @@ INSTANTIATE_TEST_SUITE_P(
         Broken{"groundtruth.txt", "", "holds no pose"},
         Broken{"camera.yaml", "width: 4\nheight: 3\nfx: 2.5\nfy: 2.5\ncx: 1.5\ncy: 1.0\n", "depth_scale: missing"},
         Broken{"camera.yaml", "width: 4\nheight: 3\nfx: -2.5\nfy: 2.5\ncx: 1.5\ncy: 1.0\ndepth_scale: 0.001\n",
-               "fx and fy must be positive"},
+               "camera.yaml: focal lengths must be positive, got fx -2.5 fy 2.5"},
+        Broken{"camera.yaml", "width: 4\nheight: 3\nfx: 1e-300\nfy: 2.5\ncx: 1.5\ncy: 1.0\ndepth_scale: 0.001\n",
+               "an image corner lies 90 degrees off the optical axis (at most 89.9)"},
+        Broken{"camera.yaml", "width: 4\nheight: 3\nfx: 2.5\nfy: 2.5\ncx: 1e300\ncy: 1.0\ndepth_scale: 0.001\n",
+               "off the optical axis"},
+        Broken{"camera.yaml", "width: 100000\nheight: 3\nfx: 2.5e5\nfy: 2.5\ncx: 1.5\ncy: 1.0\ndepth_scale: 0.001\n",
+               "camera size 100000x3 is beyond 65536 a side"},
+        Broken{"camera.yaml", "width: 60000\nheight: 60000\nfx: 3e4\nfy: 3e4\ncx: 3e4\ncy: 3e4\ndepth_scale: 0.001\n",
+               "or 268435456 pixels"},
+        Broken{"camera.yaml", "width: 4\nheight: 3\nfx: 2.5\nfy: 2.5\ncx: 1.5\ncy: 1.0\ndepth_scale: 1e300\n",
+               "depth_scale must be positive, at most 1 m per unit, got 1e+300"},
         Broken{"camera.yaml", "width: 4\nheight: 3\nfx: 2.5\nfy: 2.5\ncx: 1.5\ncy: 1.0\ndepth_scale: 0\n",
                "depth_scale must be positive"},
         Broken{"camera.yaml", "width: four\nheight: 3\nfx: 2.5\nfy: 2.5\ncx: 1.5\ncy: 1.0\ndepth_scale: 1\n",
@@ -160,6 +180,35 @@ TEST(Sequence, MissingFilesAndFolders) {
   write_valid(tmp / "cam");
   fs::remove(tmp / "cam" / "camera.yaml");
   expect_error<std::invalid_argument>([&] { read_sequence(tmp / "cam"); }, "camera.yaml");
+}
+
+// Links and folders where files belong: each named with the system's reason.
+TEST(Sequence, LinksAndFoldersInPlaceOfFilesSayWhy) {
+  TempDir tmp;
+  write_valid(tmp / "loop");
+  fs::remove(tmp / "loop/depth/b.png");
+  fs::create_symlink("b.png", tmp / "loop/depth/b.png");  // a link to itself
+  expect_error<std::runtime_error>([&] { read_sequence(tmp / "loop"); },
+                                   "depth.txt:4: image " + (tmp / "loop/depth/b.png").string() +
+                                       ": cannot open: Too many levels of symbolic links");
+  write_valid(tmp / "dangling");
+  fs::remove(tmp / "dangling/depth/c.png");
+  fs::create_symlink("gone.png", tmp / "dangling/depth/c.png");
+  expect_error<std::runtime_error>([&] { read_sequence(tmp / "dangling"); }, "c.png: no such file");
+  write_valid(tmp / "folder");
+  fs::remove(tmp / "folder/groundtruth.txt");
+  fs::create_directory(tmp / "folder/groundtruth.txt");
+  expect_error<std::runtime_error>([&] { read_sequence(tmp / "folder"); },
+                                   "groundtruth.txt: is a directory, expected a file");
+  write_valid(tmp / "self");
+  fs::remove(tmp / "self/depth.txt");
+  fs::create_symlink("depth.txt", tmp / "self/depth.txt");
+  expect_error<std::runtime_error>([&] { read_sequence(tmp / "self"); },
+                                   "depth.txt: cannot open: Too many levels of symbolic links");
+  write_valid(tmp / "device");
+  fs::remove(tmp / "device/depth/a.png");
+  fs::create_symlink("/dev/zero", tmp / "device/depth/a.png");
+  expect_error<std::runtime_error>([&] { read_sequence(tmp / "device"); }, "a.png: is not a regular file");
 }
 
 TEST(Sequence, AnImageOfTheWrongSizeOrAnUnreadableOneNamesTheFile) {

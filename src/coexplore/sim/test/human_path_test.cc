@@ -78,5 +78,32 @@ TEST(HumanPath, AWalkThroughAWallIsRefused) {
   EXPECT_NO_THROW(around.check_clear(scene, 0.3));
 }
 
+// Hostile walks from a config: far away, absurdly long, absurdly slow. Each
+// is refused (or checked) at once, never a loop of 10^16 samples.
+TEST(HumanPath, FarLongAndSlowWalksAreBoundedBeforeSampling) {
+  const World w = make_builtin_world("single_wall");
+  const RayScene scene(w.mesh);
+  const HumanPath far(walk({{-4, -6.5}, {1e15, 0}}, 1.0, HeadYaw::kFollow), w.human_pose);
+  try {
+    far.check_inside(w.box);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m, "waypoint 1 (1e+15, 0) at head height 1.85 lies outside the world's box [-15, 15] x [-15, 15] x [0, 10]");
+  }
+  try {
+    far.check_clear(scene, 0.3);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("m long, more than 1000000 m"), std::string::npos) << e.what();
+  }
+  const HumanPath around(walk({{-4, -6.5}, {-5.2, -1.5}}, 1.0, HeadYaw::kFollow), w.human_pose);
+  EXPECT_NO_THROW(around.check_inside(w.box));
+  // A denormal speed: t * speed underflows, s / speed would overflow; the check samples by arc length.
+  const HumanPath slow(walk({{-4, -6.5}, {-5.2, -1.5}}, 1e-310, HeadYaw::kFollow), w.human_pose);
+  EXPECT_NO_THROW(slow.check_clear(scene, 0.3));
+  EXPECT_LT((slow.pose_at(1e6).translation() - w.human_pose.translation()).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace coexplore

@@ -1,0 +1,7 @@
+width: 640
+height: 480
+fx: 525.0
+fy: 525.0
+cx: 319.5
+cy: 239.5
+depth_scale: 0.0002

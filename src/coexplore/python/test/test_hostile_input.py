@@ -1,0 +1,77 @@
+"""Hostile arguments a careful tester tries: ragged lists, non-finite times,
+cameras no pinhole model holds, depth images of NaN and infinities. Each is a
+ValueError with a one-line message (never a crash), or, for depths, no return."""
+
+import math
+
+import numpy as np
+import pytest
+
+import coexplore
+from conftest import EXAMPLE, read_observation_pose, read_ply_xyz
+
+HUMAN_POSE = read_observation_pose(EXAMPLE / "human.yaml")
+ROBOT_POSE = read_observation_pose(EXAMPLE / "robot.yaml")
+CLOUD = read_ply_xyz(EXAMPLE / "human_cloud.ply").astype(np.float32)
+
+
+@pytest.fixture()
+def seen():
+    ex = coexplore.Explorer(coexplore.load_config(EXAMPLE / "config.yaml"), "oavi")
+    ex.add_human_view(0.0, HUMAN_POSE, points=CLOUD)
+    return ex
+
+
+def raises_one_line(fn, *needles):
+    with pytest.raises(ValueError) as e:
+        fn()
+    text = str(e.value)
+    assert "\n" not in text, text
+    for n in needles:
+        assert n in text, f"{n!r} not in {text!r}"
+
+
+RAGGED = [[0.0, 0.0, 1.0], [1.0, 2.0]]  # numpy refuses to make an array of it (once a SIGSEGV)
+
+
+def test_ragged_lists_are_value_errors(seen):
+    cam = seen.config.robot_camera
+    raises_one_line(lambda: seen.add_robot_frame(1.0, ROBOT_POSE, points=RAGGED), "add_robot_frame: points",
+                    "list that numpy cannot make an array of")
+    raises_one_line(lambda: seen.add_robot_frame(1.0, ROBOT_POSE, depth=[[1.0] * cam.width, [1.0]], camera=cam),
+                    "add_robot_frame: depth")
+    raises_one_line(lambda: seen.add_robot_frame(1.0, [[1, 0, 0, 0], [0, 1, 0]], points=CLOUD), "pose")
+    raises_one_line(lambda: seen.plan(1.0, [0.0, [0.0], 1.6], 0.0), "plan: position")
+    raises_one_line(lambda: coexplore.score_viewpoints(seen.map, "oavi", [np.eye(4), [[1]]]), "poses")
+    raises_one_line(lambda: seen.map.world_to_cell(RAGGED), "world_to_cell")
+
+
+def test_reference_state_needs_a_finite_time(seen):
+    seen.plan(1.0, [0.0, 0.0, 1.6], 0.0)
+    for t in (math.nan, math.inf, -math.inf):
+        raises_one_line(lambda: seen.reference_state(t), "reference_state: time is not finite")
+    assert seen.reference_state(1.5).position.shape == (3,)
+
+
+@pytest.mark.parametrize("args, needles", [
+    ((4, 3, 1e-300, 2.5, 1.5, 1.0), ["off the optical axis"]),
+    ((4, 3, 2.5, 2.5, 1e300, 1.0), ["off the optical axis"]),
+    ((100000, 100000, 5e4, 5e4, 5e4, 5e4), ["beyond 65536 a side"]),
+    ((4, 3, math.nan, 2.5, 1.5, 1.0), ["focal lengths"]),
+])
+def test_cameras_no_pinhole_model_holds(args, needles):
+    raises_one_line(lambda: coexplore.Camera(*args), *needles)
+
+
+def test_depths_of_nan_and_infinities_are_no_return(seen):
+    cam = seen.config.robot_camera
+    before = seen.map.log_odds.copy()
+    depth = np.full((cam.height, cam.width), 2.0, np.float32)
+    depth[0::6] = np.nan
+    depth[1::6] = np.inf
+    depth[2::6] = -np.inf
+    depth[3::6] = -1.0
+    seen.add_robot_frame(1.0, ROBOT_POSE, depth=depth, camera=cam)
+    after = seen.map.log_odds
+    assert np.isfinite(after).all()
+    assert (after != before).any()  # the rows at 2 m still map
