@@ -61,7 +61,7 @@ for t in "${TARGETS[@]}"; do
     grep -B2 -A25 -m1 -E "ERROR:|not one line|broken promise|deadly signal|timeout" "$work/$t.log" ||
       tail -30 "$work/$t.log"
   else
-    grep -E "^stat::number_of_executed_runs" "$work/$t.log" | tail -1 | sed "s/^/fuzz: $t: /"
+    echo "fuzz: $t: $(grep -E "^Done [0-9]+ runs" "$work/$t.log" | tail -1 || true)"
   fi
 done
 [ "$failed" -eq 0 ] && echo "fuzz: ${#TARGETS[@]} targets, no findings"

@@ -72,7 +72,7 @@ template <class F>
   // SSE2 compares no 64-bit integers: spread each high half's sign instead.
   using i32x4 = int32_t __attribute__((vector_size(16)));
   const i32x4 s = (i32x4)v >> 31;
-  return (simd::i64x2)__builtin_shuffle(s, i32x4{1, 1, 3, 3});
+  return (simd::i64x2)__builtin_shufflevector(s, s, 1, 1, 3, 3);  // GCC 12 and clang
 }
 [[gnu::always_inline]] inline simd::i64x4 negative(simd::i64x4 v) { return v < 0; }
 [[gnu::always_inline]] inline simd::i64x8 negative(simd::i64x8 v) { return v < 0; }
