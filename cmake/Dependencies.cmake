@@ -27,6 +27,10 @@ endif()
 add_library(coexplore_octomap INTERFACE)
 set_target_properties(coexplore_octomap PROPERTIES EXPORT_NAME octomap)
 target_link_libraries(coexplore_octomap INTERFACE octomap)
+# OctoMap's header templates print "Writing N nodes to output stream..." to
+# stderr in any build without NDEBUG (the sanitizer build): never on the
+# error stream, whose contract is one line.
+target_compile_definitions(coexplore_octomap INTERFACE OCTOMAP_NODEBUGOUT)
 
 if(COEXPLORE_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -236,7 +236,10 @@ template <bool kDistance, bool kSteer>
     // Before the hit: up to the hit cell, or the hit point's fraction should
     // rounding step past it; once ended it stays ended.
     if constexpr (kDistance) before &= ~dist | (walk::as_mask(l.idx != hit) & walk::lt(l.t_enter, t_hit));
-    const M miss = before & ~walk::negative(miss_left);
+    // A lane gone astray (an axis crossed past its last: its count < 0) is in
+    // no cell of its ray and may be outside the grid: it reads no mark.
+    M miss = before & ~walk::negative(miss_left);
+    if constexpr (!kSteer) miss &= ~walk::negative(l.lx | l.ly | l.lz);
     for (unsigned f = fresh_bits(out.mark, l.idx, miss, out.touched); f != 0; f &= f - 1) {
       const int k = __builtin_ctz(f);
       fresh[k][n_fresh[k]++] = walk::get_lane(l.idx, k);
