@@ -41,6 +41,9 @@ TrialConfig TrialConfig::PaperHw() {
   return c;
 }
 
+// 10^9 mapping steps: 3 years of simulated time at 10 Hz.
+constexpr double kMaxTrialSteps = 1e9;
+
 void TrialConfig::validate() const {
   if (!(resolution >= 0.0 && std::isfinite(resolution))) {
     throw std::invalid_argument(fmt::format("trial resolution must be >= 0, got {}", resolution));
@@ -58,6 +61,12 @@ void TrialConfig::validate() const {
   human_sim.validate();
   objective.validate();
   planner.validate();
+  // The trial loop counts whole mapping steps: at least one, and a count llround can hold.
+  const double steps = duration_s * planner.mapping_rate_hz;
+  if (!(steps >= 1.0 && steps <= kMaxTrialSteps)) {
+    throw std::invalid_argument(fmt::format("trial duration {} s is {} mapping steps at {} Hz (from 1 to {:.0e})",
+                                            duration_s, steps, planner.mapping_rate_hz, kMaxTrialSteps));
+  }
   if (std::fabs(planner.mapping_rate_hz - std::round(planner.mapping_rate_hz)) > 1e-9 ||
       planner.planning_rate_hz > planner.mapping_rate_hz) {
     throw std::invalid_argument(fmt::format(

@@ -6,11 +6,15 @@
 #include <tf2/buffer_core.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <algorithm>
+#include <cstring>
 #include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
 
+#include "coexplore/base/parse_util.h"
+#include "coexplore/ros/bag_check.h"
 #include "coexplore/ros/conversions.h"
 
 namespace coexplore::ros1 {
@@ -22,6 +26,8 @@ struct BagFrames::Bag {
 };
 
 namespace {
+
+using io_detail::escape_control;
 
 std::string rooted(const std::string& topic) { return topic.empty() || topic[0] == '/' ? topic : "/" + topic; }
 
@@ -54,6 +60,88 @@ void bound(Map& m, int64_t& unmatched) {
   }
 }
 
+// Walks a serialised message checking that every length fits the bytes after
+// it: ROS resizes a vector or string to the length a message states before it
+// reads the bytes, so a corrupt length of 4 GB would be allocated first.
+class LayoutCheck {
+ public:
+  LayoutCheck(const uint8_t* p, size_t n) : p_(p), left_(n) {}
+  void skip(uint64_t bytes) {
+    if (bytes > left_) ok_ = false;
+    if (!ok_) return;
+    p_ += bytes;
+    left_ -= bytes;
+  }
+  uint32_t u32() {
+    uint32_t v = 0;
+    if (left_ >= 4) std::memcpy(&v, p_, 4);
+    skip(4);
+    return ok_ ? v : 0;
+  }
+  // A length-prefixed array (a string: items of 1 byte).
+  void array(uint64_t item) { skip(u32() * item); }
+  void header() {
+    skip(12);  // seq, stamp
+    array(1);  // frame_id
+  }
+  bool ok() const { return ok_; }
+
+ private:
+  const uint8_t* p_;
+  uint64_t left_;
+  bool ok_ = true;
+};
+
+// The layouts of the three messages read (their .msg definitions, in order).
+bool image_fits(LayoutCheck& c) {
+  c.header();
+  c.skip(8);  // height, width
+  c.array(1);  // encoding
+  c.skip(5);  // is_bigendian, step
+  c.array(1);  // data
+  return c.ok();
+}
+bool info_fits(LayoutCheck& c) {
+  c.header();
+  c.skip(8);                 // height, width
+  c.array(1);                // distortion_model
+  c.array(8);                // D
+  c.skip(8 * (9 + 9 + 12));  // K, R, P
+  c.skip(8 + 17);            // binning, roi
+  return c.ok();
+}
+bool tf_fits(LayoutCheck& c) {
+  const uint32_t n = c.u32();
+  for (uint32_t i = 0; i < n && c.ok(); ++i) {  // each transform takes at least 72 bytes: ends within the message
+    c.header();
+    c.array(1);   // child_frame_id
+    c.skip(56);   // translation, rotation
+  }
+  return c.ok();
+}
+
+// The message `m` as a Msg, or null when it is of another type or its bytes
+// do not hold one (a length beyond the message, a short read). The record
+// itself lies within its chunk (check_bag_structure).
+template <typename Msg>
+boost::shared_ptr<Msg> read_message(const rosbag::MessageInstance& m, bool (*fits)(LayoutCheck&)) {
+  if (!m.isType<Msg>()) return nullptr;
+  try {
+    const uint32_t size = m.size();
+    std::vector<uint8_t> bytes(size);
+    ros::serialization::OStream out(bytes.data(), size);
+    m.write(out);
+    LayoutCheck check(bytes.data(), size);
+    if (!fits(check)) return nullptr;
+    auto msg = boost::make_shared<Msg>();
+    ros::serialization::IStream in(bytes.data(), size);
+    ros::serialization::deserialize(in, *msg);
+    return msg;
+  } catch (const ros::Exception&) {
+    return nullptr;
+  }
+}
+
 Eigen::Isometry3d pose_of(const BagFrames::Entry& e) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = e.orientation.toRotationMatrix();
@@ -71,10 +159,15 @@ std::string camera_info_topic(const std::string& image_topic) {
 
 BagFrames::BagFrames(const std::filesystem::path& path, const BagTopics& topics, const MapConfig& sensors)
     : path_(path), topics_(topics), bag_(std::make_unique<Bag>()) {
+  // rosbag would wait for ever on a pipe and read a device without end.
+  if (const std::string problem = io_detail::file_problem(path); !problem.empty()) {
+    throw std::runtime_error(fmt::format("{}: {}", path.string(), problem));
+  }
+  check_bag_structure(path);
   try {
     bag_->bag.open(path.string(), rosbag::bagmode::Read);
   } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format("{}: not a readable ROS 1 bag ({})", path.string(), e.what()));
+    throw std::runtime_error(fmt::format("{}: not a readable ROS 1 bag ({})", path.string(), escape_control(e.what())));
   }
   int64_t bad_tf = 0;
   Pairing human{LiveStream::kHuman, &sensors.human.camera, &report_.human_stream, 0, {}, {}};
@@ -107,12 +200,13 @@ BagFrames::BagFrames(const std::filesystem::path& path, const BagTopics& topics,
   };
   try {
     // Pass 1: every transform, so that a frame finds its pose even when the
-    // transform was recorded just after the image. The cache spans the bag.
+    // transform was recorded just after the image. The cache spans the bag
+    // (bounded: a ros::Duration holds 2^31 s).
     rosbag::View tf_view(bag_->bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
-    const ros::Duration span = tf_view.size() > 0 ? tf_view.getEndTime() - tf_view.getBeginTime() : ros::Duration(0);
-    tf2::BufferCore tf(span + ros::Duration(3600.0));
+    const double span = tf_view.size() > 0 ? seconds(tf_view.getEndTime()) - seconds(tf_view.getBeginTime()) : 0.0;
+    tf2::BufferCore tf(ros::Duration(std::min(span + 3600.0, 2.0e9)));
     for (const rosbag::MessageInstance& m : tf_view) {
-      const auto msg = m.instantiate<tf2_msgs::TFMessage>();
+      const auto msg = read_message<tf2_msgs::TFMessage>(m, tf_fits);
       if (!msg) {
         ++bad_tf;
         continue;
@@ -138,14 +232,14 @@ BagFrames::BagFrames(const std::filesystem::path& path, const BagTopics& topics,
     for (const rosbag::MessageInstance& m : rosbag::View(bag_->bag, rosbag::TopicQuery(wanted))) {
       if (const auto it = image_topics.find(m.getTopic()); it != image_topics.end()) {
         Pairing& p = *it->second;
-        if (const auto msg = m.instantiate<sensor_msgs::Image>()) {
+        if (const auto msg = read_message<sensor_msgs::Image>(m, image_fits)) {
           keep(p, p.images, p.infos, msg->header.stamp, PendingImage{msg, m, ++p.images_seen});
         } else {
           ++p.counts->bad;
         }
       } else if (const auto jt = info_topics.find(m.getTopic()); jt != info_topics.end()) {
         Pairing& p = *jt->second;
-        if (const auto msg = m.instantiate<sensor_msgs::CameraInfo>()) {
+        if (const auto msg = read_message<sensor_msgs::CameraInfo>(m, info_fits)) {
           keep(p, p.infos, p.images, msg->header.stamp, msg);
         } else {
           ++p.counts->bad;
@@ -153,8 +247,8 @@ BagFrames::BagFrames(const std::filesystem::path& path, const BagTopics& topics,
       }
     }
   } catch (const std::exception& e) {
-    // rosbag's and roscpp's errors for a bag that is cut short or corrupt.
-    throw std::runtime_error(fmt::format("{}: cannot read the bag ({})", path.string(), e.what()));
+    // rosbag's and roscpp's errors for a chunk or index that does not read.
+    throw std::runtime_error(fmt::format("{}: corrupt ROS 1 bag ({})", path.string(), escape_control(e.what())));
   }
   for (Pairing* p : {&human, &robot}) p->counts->unmatched += static_cast<int64_t>(p->images.size() + p->infos.size());
   const BagReport::Stream &h = report_.human_stream, &r = report_.robot_stream;
@@ -177,13 +271,13 @@ std::vector<std::pair<std::string, std::string>> BagFrames::topics() const {
 DepthFrame BagFrames::load(size_t i) const {
   const Entry& e = frames_.at(i);
   try {
-    const auto image = bag_->images[i].instantiate<sensor_msgs::Image>();
+    const auto image = read_message<sensor_msgs::Image>(bag_->images[i], image_fits);
     if (!image) throw std::runtime_error("not an image");
     return frame_from_messages(*image, *bag_->infos[i], pose_of(e), e.camera, topics_.depth_scale);
   } catch (const std::exception& err) {
     throw std::runtime_error(fmt::format("{}: image {} of {} (t = {}) no longer reads: {}", path_.string(), e.number,
                                          rooted(e.stream == LiveStream::kHuman ? topics_.human : topics_.robot), e.t,
-                                         err.what()));
+                                         escape_control(err.what())));
   }
 }
 
