@@ -62,7 +62,7 @@ void groundtruth(std::string_view b) {
     const double a = s.samples()[i].t, c = s.samples()[i + 1].t;
     const auto p = s.at(a + 0.5 * (c - a), INFINITY);
     require(p && p->position.allFinite() && std::fabs(p->orientation.norm() - 1.0) < 1e-9, "interpolated pose");
-    s.neighbours(a + 0.5 * (c - a));
+    s.neighbours(a + 0.5 * (c - a), INFINITY);
   }
 }
 // camera.yaml: an accepted camera back-projects its deepest return to a finite point.

@@ -49,15 +49,12 @@ class HumanPath {
   /// Seconds the walk takes (0 when standing still).
   double duration() const { return length() / speed_; }
   /// Throws std::invalid_argument naming the first waypoint outside `box`
-  /// (the world's): the walk must stay in the world.
+  /// (the world's, which the map spans): the engine could not fuse a view there.
   void check_inside(const Eigen::AlignedBox3d& box) const;
   /// Throws std::invalid_argument naming the first point of the path (sampled
   /// every 5 cm) whose sphere of `radius` touches the world: a walk through a
   /// wall; or a path longer than 1000 km.
   void check_clear(const RayScene& scene, double radius) const;
-  /// Throws std::invalid_argument naming the first waypoint outside `box`
-  /// (the world's, which the map spans): the engine could not fuse a view there.
-  void check_inside(const Eigen::AlignedBox3d& box) const;
 
  private:
   Eigen::Isometry3d start_;

@@ -126,8 +126,7 @@ std::string small_bag(const std::filesystem::path& path,
     const std::string ns = k == 0 ? "/human" : "/robot";
     const std::string frame = k == 0 ? "human_optical" : "robot_optical";
     const double t = 1.0 + k;
-    bag.write("/tf", stamp(t), tf_message(stamped(camera_pose_from_yaw({0.1 * k, -9.0, 1.85}, M_PI / 2), t, "map",
-                                                  frame)));
+    bag.write("/tf", stamp(t), testing::tf_message(camera_pose_from_yaw({0.1 * k, -9.0, 1.85}, M_PI / 2), t, "map", frame));
     sensor_msgs::Image image = image_from_depth(DepthImage{16, 12, std::vector<float>(16 * 12, 2.0f + k)});
     sensor_msgs::CameraInfo info = info_from_camera(cam);
     image.header.stamp = info.header.stamp = stamp(t);
