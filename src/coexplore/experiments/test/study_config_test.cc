@@ -115,7 +115,7 @@ TEST(StudyConfigTest, HumanPathMistakesAreNamed) {
                       "least one mapping period (0.1 s), got 1e-09"),
             std::string::npos);
   EXPECT_NE(message("human_path: {waypoints: [[-4, -6.5], [1.0e9, 0]]}\n")
-                .find("coexplore_cfg_bad.yaml:1: human_path.waypoints: waypoint 1 at (1e+09, 0, 1.85) lies "
+                .find("coexplore_cfg_bad.yaml:1: human_path.waypoints: waypoint 1 (1e+09, 0) at head height 1.85 lies "
                       "outside the world's box"),
             std::string::npos);
   EXPECT_NE(message(envs + "human_path: {waypoints: {single_wall: [], cave: [[1.0e9, 0]]}}\n")

@@ -1,6 +1,6 @@
 """Hostile arguments a careful tester tries: ragged lists, non-finite times,
 cameras no pinhole model holds, depth images of NaN and infinities. Each is a
-ValueError with a one-line message (never a crash), or, for depths, no return."""
+ValueError with a one-line message (never a crash), or, for NaN and 0 depths, no return."""
 
 import math
 
@@ -49,7 +49,7 @@ def test_ragged_lists_are_value_errors(seen):
 def test_reference_state_needs_a_finite_time(seen):
     seen.plan(1.0, [0.0, 0.0, 1.6], 0.0)
     for t in (math.nan, math.inf, -math.inf):
-        raises_one_line(lambda: seen.reference_state(t), "reference_state: time is not finite")
+        raises_one_line(lambda: seen.reference_state(t), "reference_state: time stamp is not finite")
     assert seen.reference_state(1.5).position.shape == (3,)
 
 
@@ -63,15 +63,18 @@ def test_cameras_no_pinhole_model_holds(args, needles):
     raises_one_line(lambda: coexplore.Camera(*args), *needles)
 
 
-def test_depths_of_nan_and_infinities_are_no_return(seen):
+def test_depths_of_nan_and_zero_are_no_return_infinities_are_refused(seen):
     cam = seen.config.robot_camera
     before = seen.map.log_odds.copy()
     depth = np.full((cam.height, cam.width), 2.0, np.float32)
-    depth[0::6] = np.nan
-    depth[1::6] = np.inf
-    depth[2::6] = -np.inf
-    depth[3::6] = -1.0
+    depth[0::3] = np.nan
+    depth[1::3] = 0.0
     seen.add_robot_frame(1.0, ROBOT_POSE, depth=depth, camera=cam)
     after = seen.map.log_odds
     assert np.isfinite(after).all()
     assert (after != before).any()  # the rows at 2 m still map
+    for bad in (np.inf, -np.inf, -1.0):
+        depth[1::3] = bad
+        raises_one_line(lambda: seen.add_robot_frame(2.0, ROBOT_POSE, depth=depth, camera=cam),
+                        "add_robot_frame: depth: pixel (row 1, column 0)")
+    assert (seen.map.log_odds == after).all()  # a refused frame changes nothing

@@ -84,7 +84,7 @@ TEST(BagReplay, BadBagsAreOneLineErrorsNamingThem) {
                                    "frame");
   coexplore::testing::write_text(dir / "not.bag", "hello");
   expect_error<std::runtime_error>([&] { bag_replay_input(dir / "not.bag", {}, rc); },
-                                   "not.bag: not a readable ROS 1 bag");
+                                   "not.bag: not a ROS 1 bag of format 2.0");
   const std::string bytes = coexplore::testing::read_text(dir / "run.bag");
   coexplore::testing::write_text(dir / "cut.bag", bytes.substr(0, bytes.size() / 2));
   try {

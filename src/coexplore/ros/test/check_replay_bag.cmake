@@ -34,7 +34,7 @@ expect_cli_failure(replay topic "run.bag: no messages on /nope/depth \\(the bag 
 expect_cli_failure(replay no_tf "no_tf.bag:/human/depth: none of its 1 frames has a transform from 'map'"
                    --config ${CONFIG} --bag ${WORK}/no_tf.bag)
 file(WRITE ${WORK}/not.bag "hello")
-expect_cli_failure(replay not_a_bag "not.bag: not a readable ROS 1 bag" --config ${CONFIG} --bag ${WORK}/not.bag)
+expect_cli_failure(replay not_a_bag "not.bag: not a ROS 1 bag of format 2.0" --config ${CONFIG} --bag ${WORK}/not.bag)
 file(SIZE ${WORK}/run.bag size)
 math(EXPR half "${size} / 2")
 execute_process(COMMAND head -c ${half} ${WORK}/run.bag OUTPUT_FILE ${WORK}/cut.bag)
