@@ -33,6 +33,20 @@ def overlay(base, keys):
     return out
 
 
+def rooted_worlds(keys, folder):
+    """keys with each world YAML of study.environments made absolute against
+    `folder` (the variants file's): the written config lives elsewhere, and a
+    study reads a relative world path against its own config's folder."""
+    envs = keys.get("study", {}).get("environments") if isinstance(keys.get("study"), dict) else None
+    if not isinstance(envs, list):
+        return keys
+    out = copy.deepcopy(keys)
+    out["study"]["environments"] = [
+        os.path.normpath(os.path.join(folder, e)) if isinstance(e, str) and e.endswith((".yaml", ".yml")) else e
+        for e in envs]
+    return out
+
+
 def load_variants(path, seeds=None):
     """[(name, config dict)] in file order; errors name the file and the key."""
     with open(path) as f:
@@ -53,7 +67,7 @@ def load_variants(path, seeds=None):
             keys = {}
         if not isinstance(keys, dict):
             raise ValueError(f"{path}: variants.{name}: expected a map of config keys")
-        config = overlay(base, keys)
+        config = overlay(base, rooted_worlds(keys, os.path.dirname(os.path.abspath(path))))
         if n is not None:
             config.setdefault("study", {})["seeds"] = n
         out.append((name, config))

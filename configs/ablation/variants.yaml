@@ -28,3 +28,10 @@ variants:
   robot_rays_table1: {trial: {robot_extra_downsample: 1}}
   # The FoV percentage as a share of the image's area, not of each side.
   fov_of_area: {human: {fov_fraction_of: area}}
+  # The paper's rooms are "room_small_*": ours fill the whole 30 x 30 x 10 m map
+  # box. The same obstacles in a 16 x 20 x 5 m room inside the box
+  # (python/small_rooms.py wrote worlds/); the cave as it is.
+  small_rooms:
+    study:
+      environments: [worlds/room_small_single_wall.yaml, worlds/room_small_two_walls.yaml,
+                     worlds/room_small_multiple_obstacles.yaml, cave]
