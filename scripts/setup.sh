@@ -42,5 +42,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 BUILD_TYPE=${BUILD_TYPE:-Release}
-cmake -S . -B build -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DCOEXPLORE_ROS="$COEXPLORE_ROS" >/dev/null
+# COEXPLORE_PYTHON (AUTO, ON, OFF) is passed on when set; otherwise the build keeps its own.
+cmake -S . -B build -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DCOEXPLORE_ROS="$COEXPLORE_ROS" \
+  ${COEXPLORE_PYTHON:+-DCOEXPLORE_PYTHON=$COEXPLORE_PYTHON} >/dev/null
 cmake --build build -j"$(nproc)"

@@ -7,8 +7,10 @@
 # (issue 17).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# The ROS 1 layer is built and tested too (COEXPLORE_ROS=OFF bash scripts/test.sh skips it).
-COEXPLORE_ROS=${COEXPLORE_ROS:-ON} bash scripts/setup.sh
+# The ROS 1 layer and the Python module are built and tested too (COEXPLORE_ROS=OFF
+# or COEXPLORE_PYTHON=OFF bash scripts/test.sh skips one); a module that cannot be
+# built fails the run instead of dropping its tests.
+COEXPLORE_ROS=${COEXPLORE_ROS:-ON} COEXPLORE_PYTHON=${COEXPLORE_PYTHON:-ON} bash scripts/setup.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
 [ "${COEXPLORE_SANITIZE_CHECKS:-OFF}" = ON ] || exit 0
 

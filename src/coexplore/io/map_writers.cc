@@ -52,7 +52,11 @@ void write_octomap_bt(std::ostream& out, const OccupancyGrid& grid) {
   out << BinaryHeader::binaryFileHeader << "\n# written by coexplore: the shared map, observed cells only\n"
       << "id " << tree->getTreeType() << "\nsize " << tree->size() << "\nres " << tree->getResolution()
       << "\ndata\n";
-  tree->writeBinaryData(out);
+  // A direct call, not a virtual one: the header's instantiation, built with
+  // OCTOMAP_NODEBUGOUT, and never liboctomap's own, which prints "Writing N
+  // nodes" on stderr (the one-line error contract) unless the optimiser
+  // happened to devirtualise the call.
+  tree->octomap::OcTree::writeBinaryData(out);
   if (!out) throw std::runtime_error("OctoMap failed to write the binary tree");
 }
 

@@ -8,6 +8,7 @@
 #include "coexplore/io/point_cloud.h"
 #include "coexplore/io/pose_yaml.h"
 #include "coexplore/base/config_file.h"
+#include "coexplore/sensor/depth_camera.h"
 
 namespace coexplore {
 namespace fs = std::filesystem;
@@ -35,7 +36,10 @@ ObservationSpec parse_observation(const ConfigFile& file) {
     if (root.has("depth_scale")) root.fail("depth_scale", "only meaningful with 'depth'");
   } else {
     s.depth = resolve(depth);
-    s.depth_scale = root.positive("depth_scale", s.depth_scale);
+    s.depth_scale = root.get("depth_scale", s.depth_scale);
+    if (!valid_depth_scale(s.depth_scale)) {
+      root.fail("depth_scale", fmt::format("{}, got {}", kDepthScaleRule, s.depth_scale));
+    }
     if (root.has("cloud_frame")) root.fail("cloud_frame", "only meaningful with 'cloud'");
   }
   return s;

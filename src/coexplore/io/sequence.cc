@@ -16,10 +16,7 @@ namespace fs = std::filesystem;
 
 void SequenceCamera::validate() const {
   check_intrinsics(intrinsics);
-  // A 16-bit unit longer than a metre (65 km of range) is no depth camera's.
-  if (!(depth_scale > 0 && depth_scale <= 1.0)) {
-    throw std::invalid_argument(fmt::format("depth_scale must be positive, at most 1 m per unit, got {}", depth_scale));
-  }
+  check_depth_scale(depth_scale);
 }
 
 SequenceCamera read_sequence_camera(const fs::path& file) { return parse_sequence_camera(ConfigFile(file)); }

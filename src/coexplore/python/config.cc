@@ -10,6 +10,22 @@
 namespace coexplore::python {
 ExplorerConfig load_config(py::object path) { return load_explorer_config(to_path(path)); }
 
+namespace {
+
+// A camera from make() and its uint16 scale, its errors prefixed with `what`
+// (the Python name that built it).
+template <class Make>
+PyCamera make_camera(const char* what, Make&& make, double depth_scale) {
+  try {
+    check_depth_scale(depth_scale);
+    return PyCamera{make(), depth_scale};
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{}: {}", what, e.what()));
+  }
+}
+
+}  // namespace
+
 void bind_config(py::module_& m) {
   py::class_<PyCamera>(m, "Camera",
                        "A pinhole depth camera (optical frame: z forward, x right, y down): intrinsics in pixels, "
@@ -17,11 +33,9 @@ void bind_config(py::module_& m) {
                        "the metres per unit of its uint16 depth images.")
       .def(py::init([](int width, int height, double fx, double fy, double cx, double cy, double min_range,
                        double max_range, int downsample, double depth_scale) {
-             if (!(depth_scale > 0.0 && std::isfinite(depth_scale))) {
-               throw std::invalid_argument("Camera: depth_scale must be positive, got " + std::to_string(depth_scale));
-             }
-             return PyCamera{DepthCamera({width, height, fx, fy, cx, cy}, min_range, max_range, downsample),
-                             depth_scale};
+             return make_camera("Camera", [&] {
+               return DepthCamera({width, height, fx, fy, cx, cy}, min_range, max_range, downsample);
+             }, depth_scale);
            }),
            py::arg("width"), py::arg("height"), py::arg("fx"), py::arg("fy"), py::arg("cx"), py::arg("cy"),
            py::arg("min_range") = 0.1, py::arg("max_range") = 5.0, py::arg("downsample") = 1,
@@ -31,7 +45,8 @@ void bind_config(py::module_& m) {
       .def_static(
           "d455",
           [](double max_range, int downsample, double min_range, double depth_scale) {
-            return PyCamera{DepthCamera::D455(max_range, downsample, min_range), depth_scale};
+            return make_camera("Camera.d455", [&] { return DepthCamera::D455(max_range, downsample, min_range); },
+                               depth_scale);
           },
           py::arg("max_range"), py::arg("downsample"), py::arg("min_range") = 0.1, py::arg("depth_scale") = 0.001,
           "The Intel RealSense D455 depth stream (848 x 480, 87 x 58 degrees) with this range and downsampling.")

@@ -252,9 +252,18 @@ py::object to_python(const nlohmann::json& j) {
 }
 
 std::string to_path(py::handle obj) {
-  if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
-  const py::object os = py::module_::import("os");
-  return os.attr("fspath")(obj).cast<std::string>();  // TypeError for anything but a path
+  std::string path;
+  if (py::isinstance<py::str>(obj)) {
+    path = obj.cast<std::string>();
+  } else {
+    const py::object os = py::module_::import("os");
+    path = os.attr("fspath")(obj).cast<std::string>();  // TypeError for anything but a path
+  }
+  // The C++ side would read the path only up to the NUL: another file.
+  if (const size_t nul = path.find('\0'); nul != std::string::npos) {
+    throw std::invalid_argument(fmt::format("path '{}' holds a NUL byte at {}", path.substr(0, nul), nul));
+  }
+  return path;
 }
 
 }  // namespace coexplore::python

@@ -179,8 +179,11 @@ void bind_engine(py::module_& m) {
       "down; each stream's times must not go back) and ask it for the next motion. Calls that change it "
       "release the GIL and are serialised by a lock.")
       .def(py::init([](py::object config, const std::string& objective) {
-             return std::make_shared<Engine>(
-                 py::isinstance<ExplorerConfig>(config) ? config.cast<ExplorerConfig>() : load_config(config), objective);
+             const ExplorerConfig c =
+                 py::isinstance<ExplorerConfig>(config) ? config.cast<ExplorerConfig>() : load_config(config);
+             // Filling a large grid takes seconds: other Python threads run meanwhile.
+             py::gil_scoped_release release;
+             return std::make_shared<Engine>(c, objective);
            }),
            py::arg("config"), py::arg("objective") = "oavi",
            "An engine for `objective` ('csqmi', 'roi_csqmi' or 'oavi') from a Config or a config path; "

@@ -45,8 +45,12 @@ DepthImage depth_from_image(const sensor_msgs::Image& image, double depth_scale)
   if (!u16 && image.encoding != "32FC1") {
     fail(fmt::format("depth image encoding '{}' is not 16UC1 or 32FC1", image.encoding));
   }
-  if (u16 && !(depth_scale > 0 && std::isfinite(depth_scale))) {
-    fail(fmt::format("depth_scale must be positive for a 16UC1 image, got {}", depth_scale));
+  if (u16) {
+    try {
+      check_depth_scale(depth_scale);
+    } catch (const std::invalid_argument& e) {
+      fail(fmt::format("{} (a 16UC1 image)", e.what()));
+    }
   }
   const size_t bytes = u16 ? 2 : 4;
   if (image.width == 0 || image.height == 0) fail(fmt::format("depth image is {}x{}", image.width, image.height));
@@ -81,8 +85,12 @@ sensor_msgs::Image image_from_depth(const DepthImage& depth, const std::string& 
   }
   const bool u16 = encoding == "16UC1";
   if (!u16 && encoding != "32FC1") fail(fmt::format("encoding '{}' is not 16UC1 or 32FC1", encoding));
-  if (u16 && !(depth_scale > 0 && std::isfinite(depth_scale))) {
-    fail(fmt::format("depth_scale must be positive for a 16UC1 image, got {}", depth_scale));
+  if (u16) {
+    try {
+      check_depth_scale(depth_scale);
+    } catch (const std::invalid_argument& e) {
+      fail(fmt::format("{} (a 16UC1 image)", e.what()));
+    }
   }
   sensor_msgs::Image img;
   img.width = static_cast<uint32_t>(depth.width);

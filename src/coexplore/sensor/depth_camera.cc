@@ -8,6 +8,14 @@
 
 namespace coexplore {
 
+bool valid_depth_scale(double metres_per_unit) { return metres_per_unit > 0.0 && metres_per_unit <= 1.0; }
+
+void check_depth_scale(double metres_per_unit) {
+  if (!valid_depth_scale(metres_per_unit)) {
+    throw std::invalid_argument(fmt::format("depth_scale {}, got {}", kDepthScaleRule, metres_per_unit));
+  }
+}
+
 void check_intrinsics(const Intrinsics& k) {
   if (k.width <= 0 || k.height <= 0) {
     throw std::invalid_argument(fmt::format("camera size must be positive, got {}x{}", k.width, k.height));

@@ -44,6 +44,16 @@ inline constexpr double kMaxRayAngleDeg = 89.9;
 /// ray within kMaxRayAngleDeg of the optical axis.
 void check_intrinsics(const Intrinsics& k);
 
+/// Whether `metres_per_unit`, the scale of a 16-bit depth image, lies in
+/// (0, 1]: a unit longer than a metre (65 km of range) is no depth camera's,
+/// and a scale that is not positive and finite would turn every depth into
+/// "no return" without a word.
+bool valid_depth_scale(double metres_per_unit);
+/// What valid_depth_scale requires, for messages.
+inline constexpr const char* kDepthScaleRule = "must be positive, at most 1 m per unit";
+/// Throws std::invalid_argument "depth_scale must be ..., got X" unless valid_depth_scale.
+void check_depth_scale(double metres_per_unit);
+
 /// A depth camera: intrinsics, min/max range and a downsampling factor k
 /// (every k-th pixel in both axes is used).
 class DepthCamera {

@@ -207,7 +207,8 @@ TEST(Observation, Errors) {
   fails(pose + "cloud: a.ply\ncolour: red\n", o + ":3: colour: unknown key (allowed: sensor, pose, ");
   fails("cloud: a.ply\n", o + ": pose: missing (required)");
   fails(pose + "cloud: a.ply\nsensor: dog\n", o + ":3: sensor: expected human or robot, got 'dog'");
-  fails(pose + "depth: a.png\ndepth_scale: -1\n", o + ":3: depth_scale: must be a positive number, got -1");
+  fails(pose + "depth: a.png\ndepth_scale: -1\n", o + ":3: depth_scale: must be positive, at most 1 m per unit, got -1");
+  fails(pose + "depth: a.png\ndepth_scale: 2\n", o + ":3: depth_scale: must be positive, at most 1 m per unit, got 2");
   fails(pose + "cloud: a.ply\ndepth_scale: 1\n", o + ":3: depth_scale: only meaningful with 'depth'");
   fails("cloud: a.ply\npose: {position: [0, 0, 0], orientation: [0, 0, 0, 0]}\n",
         o + ":2: pose.orientation: quaternion [0, 0, 0, 0] has zero norm");

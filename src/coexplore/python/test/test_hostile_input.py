@@ -70,7 +70,7 @@ def test_depths_of_nan_and_zero_are_no_return_infinities_are_refused(seen):
     depth[0::3] = np.nan
     depth[1::3] = 0.0
     seen.add_robot_frame(1.0, ROBOT_POSE, depth=depth, camera=cam)
-    after = seen.map.log_odds
+    after = seen.map.log_odds.copy()
     assert np.isfinite(after).all()
     assert (after != before).any()  # the rows at 2 m still map
     for bad in (np.inf, -np.inf, -1.0):
@@ -78,3 +78,23 @@ def test_depths_of_nan_and_zero_are_no_return_infinities_are_refused(seen):
         raises_one_line(lambda: seen.add_robot_frame(2.0, ROBOT_POSE, depth=depth, camera=cam),
                         "add_robot_frame: depth: pixel (row 1, column 0)")
     assert (seen.map.log_odds == after).all()  # a refused frame changes nothing
+
+
+@pytest.mark.parametrize("scale", [math.nan, -0.001, 0.0, 2.0, 1e300, math.inf])
+def test_depth_scales_no_camera_has_are_refused(scale):
+    # Once accepted: every uint16 depth became "no return" and cleared free space to max range.
+    raises_one_line(lambda: coexplore.Camera.d455(5.0, 2, depth_scale=scale), "Camera.d455: depth_scale must be "
+                    "positive, at most 1 m per unit")
+    raises_one_line(lambda: coexplore.Camera(4, 3, 2.5, 2.5, 1.5, 1.0, depth_scale=scale), "Camera: depth_scale")
+    assert coexplore.Camera.d455(5.0, 2, depth_scale=1.0).depth_scale == 1.0
+
+
+def test_camera_intrinsic_errors_name_the_camera():
+    raises_one_line(lambda: coexplore.Camera(4, 3, 1e-300, 2.5, 1.5, 1.0), "Camera: an image corner lies")
+
+
+def test_paths_with_a_nul_byte_are_refused(seen, tmp_path):
+    # The C++ side reads a path up to its NUL: "single\0wall" was the world "single".
+    raises_one_line(lambda: coexplore.load_world("single\x00wall"), "path 'single' holds a NUL byte at 6")
+    raises_one_line(lambda: seen.save(str(tmp_path / "a\x00b")), "holds a NUL byte")
+    raises_one_line(lambda: coexplore.load_config(str(EXAMPLE) + "\x00/config.yaml"), "holds a NUL byte")

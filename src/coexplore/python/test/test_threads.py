@@ -126,6 +126,15 @@ def test_long_calls_release_the_gil(ex):
     assert released(lambda: coexplore.run_trial(world, "csqmi", 0, duration=1.0))
 
 
+def test_building_a_large_map_releases_the_gil(tmp_path):
+    # The example's box at 0.05 m: 240 x 240 x 96 cells, a few tenths of a second to fill.
+    text = (EXAMPLE / "config.yaml").read_text().replace("resolution: 0.3", "resolution: 0.05")
+    assert "resolution: 0.05" in text
+    (tmp_path / "fine.yaml").write_text(text)
+    config = coexplore.load_config(tmp_path / "fine.yaml")
+    assert released_from_the_start(lambda: coexplore.Explorer(config, "oavi"))
+
+
 def test_run_trial_loads_a_named_world_without_the_gil():
     def load_cave_then_fail():  # loading the cave takes most of a second, the refused duration nothing
         with pytest.raises(ValueError, match="duration"):
