@@ -11,8 +11,9 @@ PACKAGES=(build-essential cmake pkg-config
   pybind11-dev python3-dev python3-pytest python3-numpy
   python3-mypy)  # the Python tests type-check scripts against the stub (test_typing.py)
 # The fuzz targets (scripts/fuzz.sh: libFuzzer, ASan, UBSan), only when the
-# sanitizer stages run (COEXPLORE_SANITIZE_CHECKS=ON bash scripts/test.sh).
-if [ "${COEXPLORE_SANITIZE_CHECKS:-OFF}" = ON ]; then
+# sanitizer stages run (scripts/test.sh sets COEXPLORE_SANITIZE_CHECKS=ON unless told otherwise).
+sanitize=${COEXPLORE_SANITIZE_CHECKS:-OFF}
+if [ "${sanitize^^}" != OFF ]; then
   PACKAGES+=(clang-16 libclang-rt-16-dev)
 fi
 # The ROS 1 layer (src/coexplore/ros), only when COEXPLORE_ROS=ON (scripts/test.sh

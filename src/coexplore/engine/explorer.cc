@@ -206,10 +206,9 @@ Plan Explorer::plan(double t, const RobotState& state) {
 }
 
 RobotState Explorer::reference_state(double t) const {
+  // NaN would fall through to the hover below and read as a valid state.
   if (!std::isfinite(t)) throw std::invalid_argument(fmt::format("reference_state: time stamp is not finite ({})", t));
   if (!committed_) throw std::logic_error("reference_state: no plan yet");
-  // NaN would fall through to the hover below and read as a valid state.
-  if (!std::isfinite(t)) throw std::invalid_argument(fmt::format("reference_state: time is not finite ({})", t));
   const double offset = t - committed_t_;
   if (offset <= committed_->duration()) return committed_->state_at(offset);
   // Past the checked motion: hold its end pose at rest (a hover), never its

@@ -129,6 +129,10 @@ std::set<uint64_t> safe_starts(std::string_view content, uint64_t chunk_at) {
   return safe;
 }
 
+// A chunk's records decompressed: rosbag writes chunks of 768 KiB by default;
+// a stated size beyond this is a lie or a bomb, refused before allocating it.
+constexpr uint32_t kMaxChunkBytes = uint32_t{1} << 30;
+
 // The chunk's records, decompressed to the size its header states.
 std::string chunk_content(const Record& r, std::string data, uint64_t at) {
   const auto compression = r.fields.find("compression");
@@ -138,19 +142,22 @@ std::string chunk_content(const Record& r, std::string data, uint64_t at) {
     if (size != data.size()) throw Corrupt{at, fmt::format("an uncompressed chunk of {} bytes says {}", data.size(), size)};
     return data;
   }
-  std::unique_ptr<char[]> out(new char[size]);  // not written where the data holds less
-  unsigned int out_size = size;
-  int status = 0;
-  if (compression->second == "lz4") {
-    status = roslz4_buffToBuffDecompress(data.data(), static_cast<unsigned>(data.size()), out.get(), &out_size);
-  } else if (compression->second == "bz2") {
-    status = BZ2_bzBuffToBuffDecompress(out.get(), &out_size, data.data(), static_cast<unsigned>(data.size()), 0, 0);
-  } else {
+  if (compression->second != "lz4" && compression->second != "bz2") {
     throw Corrupt{at, fmt::format("unknown chunk compression '{}'", io_detail::printable(compression->second))};
   }
+  if (size > kMaxChunkBytes) {
+    throw Corrupt{at, fmt::format("a {} chunk of {} bytes decompressed, more than {}", compression->second, size,
+                                  kMaxChunkBytes)};
+  }
+  std::string out(size, '\0');
+  unsigned int out_size = size;
+  const int status =
+      compression->second == "lz4"
+          ? roslz4_buffToBuffDecompress(data.data(), static_cast<unsigned>(data.size()), out.data(), &out_size)
+          : BZ2_bzBuffToBuffDecompress(out.data(), &out_size, data.data(), static_cast<unsigned>(data.size()), 0, 0);
   if (status != 0) throw Corrupt{at, fmt::format("the {} chunk does not decompress", compression->second)};
   if (out_size != size) throw Corrupt{at, fmt::format("the chunk decompresses to {} bytes, not {}", out_size, size)};
-  return std::string(out.get(), size);
+  return out;
 }
 
 void check_records(Source& file, uint64_t size) {
@@ -213,6 +220,8 @@ void check_bag_structure(const fs::path& path) {
     check_records(file, size);
   } catch (const Corrupt& c) {
     throw std::runtime_error(fmt::format("{}: corrupt ROS 1 bag: {} (record at byte {})", path.string(), c.what, c.at));
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error(fmt::format("{}: out of memory checking the bag's chunks", path.string()));
   }
 }
 

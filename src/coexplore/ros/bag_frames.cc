@@ -21,6 +21,10 @@ namespace coexplore::ros1 {
 
 struct BagFrames::Bag {
   rosbag::Bag bag;
+  // The file as checked and indexed: rosbag reads chunks at the offsets it
+  // indexed then, so a bag rewritten since is refused, never read unchecked.
+  std::uintmax_t size = 0;
+  std::filesystem::file_time_type modified;
   std::vector<rosbag::MessageInstance> images;         // of each entry
   std::vector<sensor_msgs::CameraInfoConstPtr> infos;  // of each entry
 };
@@ -163,6 +167,8 @@ BagFrames::BagFrames(const std::filesystem::path& path, const BagTopics& topics,
   if (const std::string problem = io_detail::file_problem(path); !problem.empty()) {
     throw std::runtime_error(fmt::format("{}: {}", path.string(), problem));
   }
+  bag_->size = std::filesystem::file_size(path);
+  bag_->modified = std::filesystem::last_write_time(path);
   check_bag_structure(path);
   try {
     bag_->bag.open(path.string(), rosbag::bagmode::Read);
@@ -271,6 +277,10 @@ std::vector<std::pair<std::string, std::string>> BagFrames::topics() const {
 DepthFrame BagFrames::load(size_t i) const {
   const Entry& e = frames_.at(i);
   try {
+    std::error_code ec;
+    if (std::filesystem::file_size(path_, ec) != bag_->size || std::filesystem::last_write_time(path_, ec) != bag_->modified) {
+      throw std::runtime_error("the bag changed since it was indexed");
+    }
     const auto image = read_message<sensor_msgs::Image>(bag_->images[i], image_fits);
     if (!image) throw std::runtime_error("not an image");
     return frame_from_messages(*image, *bag_->infos[i], pose_of(e), e.camera, topics_.depth_scale);

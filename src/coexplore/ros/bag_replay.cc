@@ -6,6 +6,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "coexplore/base/parse_util.h"
+
 namespace coexplore::ros1 {
 namespace {
 
@@ -41,8 +43,14 @@ ReplayInput bag_replay_input(const std::filesystem::path& path, const BagTopics&
   for (const std::string& t : {rooted(topics.human), rooted(topics.robot)}) {
     const bool held = std::any_of(listed.begin(), listed.end(), [&](const auto& p) { return p.first == t; });
     if (held) continue;
+    // The bag's own names, escaped and at most 20 of them: one line whatever it holds.
+    constexpr size_t kListed = 20;
     std::string names;
-    for (const auto& [name, type] : listed) names += fmt::format("{}{} ({})", names.empty() ? "" : ", ", name, type);
+    for (size_t i = 0; i < std::min(listed.size(), kListed); ++i) {
+      names += fmt::format("{}{} ({})", i ? ", " : "", io_detail::printable(listed[i].first, 200),
+                           io_detail::printable(listed[i].second, 200));
+    }
+    if (listed.size() > kListed) names += fmt::format(" and {} more", listed.size() - kListed);
     throw std::runtime_error(fmt::format("{}: no messages on {} (the bag holds: {})", path.string(), t,
                                          names.empty() ? "nothing" : names));
   }

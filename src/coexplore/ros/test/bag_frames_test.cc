@@ -97,6 +97,24 @@ TEST_F(BagFramesTest, ReadsPairedFramesWithTheirPosesInOrder) {
   EXPECT_NEAR(frames[2].second.world_from_camera.translation().x(), 1.5, 1e-12);
 }
 
+// A bag rewritten after it was indexed is refused at the next image, by name,
+// instead of rosbag reading it at the offsets of the old file.
+TEST_F(BagFramesTest, ABagChangedAfterIndexingIsRefusedAtTheNextImage) {
+  const BagFrames frames(path_, {}, testing::sim_config().map);
+  ASSERT_GE(frames.frames().size(), 2u);
+  EXPECT_EQ(frames.load(0).depth.width, 848);
+  testing::write_text(path_, testing::read_text(path_) + "trailing bytes");
+  try {
+    frames.load(1);
+    FAIL() << "a changed bag was read";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path_.string() + ": image "), std::string::npos) << m;
+    EXPECT_NE(m.find("no longer reads: the bag changed since it was indexed"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+}
+
 TEST_F(BagFramesTest, OtherTopicsAndAMissingFile) {
   BagTopics topics;
   topics.robot = "robot/none";  // no such topic: only the human view
@@ -251,6 +269,28 @@ TEST(BagFramesHostile, LyingLengthsAndOffsetsAreRefusedBeforeRosbagReadsThem) {
   lie(message.pos, 0x7fffffffu, "header length 2147483647 runs past the end");
   lie(chunk.data_len_at, 0x7fffffffu, "data length 2147483647 runs past the end");
   lie(chunk.data_len_at, 100, "an uncompressed chunk of 100 bytes says");
+}
+
+// A compressed chunk that says it decompresses to 4 GB is refused before
+// anything is allocated (a bomb of a few KB would otherwise be honoured).
+TEST(BagFramesHostile, ACompressedChunkOfGigabytesIsRefusedBeforeItIsAllocated) {
+  testing::TempDir dir;
+  std::string b = small_bag(dir / "good.bag", rosbag::compression::BZ2);
+  const RecordAt chunk = first(records(b, 13, b.size()), 0x05);
+  const size_t field = b.find("size=", chunk.pos);
+  ASSERT_LT(field, chunk.data_at);
+  const uint32_t huge = 0xfffffff0u;
+  std::memcpy(&b[field + 5], &huge, 4);
+  testing::write_text(dir / "bomb.bag", b);
+  try {
+    for_each_bag_frame(dir / "bomb.bag", {}, testing::sim_config().map, [](LiveStream, const DepthFrame&) {});
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bomb.bag: corrupt ROS 1 bag: a bz2 chunk of 4294967280 bytes decompressed, "
+                                         "more than 1073741824"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(BagFramesHostile, ThingsThatAreNotBagsAreNamed) {

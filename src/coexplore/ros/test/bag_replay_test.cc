@@ -5,8 +5,10 @@
 // transform are one-line errors naming the bag.
 #include "coexplore/ros/bag_replay.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
+#include <sensor_msgs/CameraInfo.h>
 
 #include "coexplore/ros/test/lockstep_bag.h"
 #include "coexplore/ros/test/ros_test_util.h"
@@ -85,6 +87,14 @@ TEST(BagReplay, BadBagsAreOneLineErrorsNamingThem) {
   coexplore::testing::write_text(dir / "not.bag", "hello");
   expect_error<std::runtime_error>([&] { bag_replay_input(dir / "not.bag", {}, rc); },
                                    "not.bag: not a ROS 1 bag of format 2.0");
+  {  // A bag's own topic names are escaped and listed 20 at most: one line whatever the bag holds.
+    rosbag::Bag odd((dir / "odd.bag").string(), rosbag::bagmode::Write);
+    for (int i = 0; i < 25; ++i) odd.write(fmt::format("/t{:02d}\x1b[2J\n", i), stamp(1.0), sensor_msgs::CameraInfo());
+  }
+  expect_error<std::runtime_error>([&] { bag_replay_input(dir / "odd.bag", {}, rc); },
+                                   "(the bag holds: /t00\\x1b[2J\\x0a (sensor_msgs/CameraInfo), /t01");
+  expect_error<std::runtime_error>([&] { bag_replay_input(dir / "odd.bag", {}, rc); },
+                                   "/t19\\x1b[2J\\x0a (sensor_msgs/CameraInfo) and 5 more)");
   const std::string bytes = coexplore::testing::read_text(dir / "run.bag");
   coexplore::testing::write_text(dir / "cut.bag", bytes.substr(0, bytes.size() / 2));
   try {
