@@ -22,7 +22,7 @@ ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
 # replay under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan, -O1),
 # then every reader under libFuzzer (scripts/fuzz.sh, FUZZ_SECONDS each).
 # full: the whole suite under the sanitizers instead of those layers (about
-# 15 more minutes on 2 cores). OFF: neither stage.
+# 21 minutes on 2 cores instead of 10; docs/RELIABILITY.md). OFF: neither stage.
 [ "$mode" != OFF ] || exit 0
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -g1" -DCOEXPLORE_SANITIZE=ON \
   -DCOEXPLORE_BUILD_BENCH=OFF -DCOEXPLORE_PYTHON=OFF -DCOEXPLORE_ROS=OFF >/dev/null
