@@ -64,6 +64,7 @@ py::dict add_frame(Engine& e, bool human, double t, py::object pose_obj, py::obj
 // The state plan(t, position, yaw, velocity) describes: the unicycle model
 // keeps the velocity's component along the heading and its vertical one.
 RobotState state_from(py::object position, double yaw, py::object velocity) {
+  if (!std::isfinite(yaw)) throw std::invalid_argument(fmt::format("plan: yaw is not finite ({})", yaw));
   RobotState s = RobotState::At(to_vec3(position, "plan: position"), yaw);
   if (!velocity.is_none()) {
     const Eigen::Vector3d v = to_vec3(velocity, "plan: velocity");

@@ -6,6 +6,7 @@
 
 #include "coexplore/base/config_file.h"
 #include "coexplore/experiments/heatmap2d.h"
+#include "coexplore/objective/evaluate.h"
 #include "coexplore/objective/objective.h"
 #include "coexplore/python/bindings.h"
 
@@ -40,6 +41,13 @@ void bind_objective(py::module_& m) {
                 "score_viewpoints: objective '{}' reads eq. 1's distances, which this map's engine did not keep "
                 "(its objective does not read them); use an 'oavi' engine or set always_update_distance",
                 objective));
+          for (size_t k = 0; k < viewpoints.size(); ++k) {  // named by index, before any is scored
+            try {
+              check_viewpoint_inside(map.grid(), viewpoints[k].translation());
+            } catch (const std::invalid_argument& e) {
+              throw std::invalid_argument(fmt::format("score_viewpoints: poses[{}]: {}", k, e.what()));
+            }
+          }
           return score_viewpoints(*obj, map.grid(), viewpoints);
         });
         return scores_array(scores);

@@ -98,3 +98,11 @@ def test_paths_with_a_nul_byte_are_refused(seen, tmp_path):
     raises_one_line(lambda: coexplore.load_world("single\x00wall"), "path 'single' holds a NUL byte at 6")
     raises_one_line(lambda: seen.save(str(tmp_path / "a\x00b")), "holds a NUL byte")
     raises_one_line(lambda: coexplore.load_config(str(EXAMPLE) + "\x00/config.yaml"), "holds a NUL byte")
+
+
+def test_errors_name_the_argument(seen):
+    raises_one_line(lambda: seen.plan(1.0, [0.0, 0.0, 1.6], math.nan), "plan: yaw is not finite (nan)")
+    far = np.eye(4)
+    far[:3, 3] = [1000.0, 0.0, 1.6]
+    raises_one_line(lambda: coexplore.score_viewpoints(seen.map, "oavi", [np.eye(4), far]),
+                    "score_viewpoints: poses[1]: viewpoint (1000, 0, 1.6) is outside the map")
