@@ -21,6 +21,9 @@
 #include "coexplore/io/sequence.h"
 #include "coexplore/sim/mesh_io.h"
 #include "coexplore/sim/world.h"
+#ifdef COEXPLORE_FUZZ_BAG
+#include "coexplore/ros/bag_check.h"
+#endif
 
 namespace coexplore::fuzz {
 namespace {
@@ -45,6 +48,14 @@ void world(std::string_view b) {
   if (!names_a_path(b)) parse_world_config(ConfigFile::from_string(b));
 }
 void obj(std::string_view b) { load_mesh_from_memory(b, "obj"); }
+#ifdef COEXPLORE_FUZZ_BAG
+// A ROS 1 bag: the structure check that stands between a file and rosbag
+// (which trusts the lengths and offsets it reads) walks it, chunks decompressed.
+void bag(std::string_view b) {
+  std::ofstream("in.bag", std::ios::binary | std::ios::trunc).write(b.data(), std::streamsize(b.size()));
+  ros1::check_bag_structure("in.bag");
+}
+#endif
 
 // A promise of an accepted input broken: a finding, as a crash is.
 void require(bool ok, const char* what) {
@@ -89,7 +100,11 @@ constexpr Target kTargets[] = {{"ply", ply},
                                {"obj", obj},
                                {"depth_list", depth_list},
                                {"groundtruth", groundtruth},
-                               {"camera", camera}};
+                               {"camera", camera},
+#ifdef COEXPLORE_FUZZ_BAG
+                               {"bag", bag},
+#endif
+};
 
 std::filesystem::path scratch;
 

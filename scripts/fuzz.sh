@@ -11,10 +11,12 @@ cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET=${1:-20}
 JOBS=${FUZZ_JOBS:-$(nproc)}
 TARGETS=(ply pcd depth_png observation pose config world obj depth_list groundtruth camera)
+# bag: where rosbag's lz4 and libbz2 are installed (fuzz/CMakeLists.txt builds it then).
 
 cmake -S . -B build-fuzz -DCOEXPLORE_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-16 -DCMAKE_BUILD_TYPE=None \
   "-DCMAKE_CXX_FLAGS=-O1 -g1" -DCOEXPLORE_BUILD_TESTS=OFF -DCOEXPLORE_BUILD_BENCH=OFF >/dev/null
 cmake --build build-fuzz -j"$(nproc)"
+[ -x build-fuzz/fuzz/fuzz_bag ] && TARGETS+=(bag)
 
 # Symbolised sanitizer reports, where a symbolizer is installed.
 sym=$(command -v llvm-symbolizer-16 || command -v llvm-symbolizer || true)
@@ -27,7 +29,7 @@ declare -A from_examples=(
   [ply]="$examples/human_cloud.ply" [observation]="$examples/human.yaml $examples/robot.yaml"
   [pose]="" [config]="$examples/config.yaml" [depth_png]="" [pcd]="" [world]="" [obj]=""
   [depth_list]="$recorded/robot/depth.txt" [groundtruth]="$recorded/robot/groundtruth.txt"
-  [camera]="$recorded/robot/camera.yaml")
+  [camera]="$recorded/robot/camera.yaml" [bag]="")
 
 # One target: its corpus, then libFuzzer for SECONDS_PER_TARGET; the exit code in $work/<t>.rc.
 fuzz_target() {
@@ -37,8 +39,9 @@ fuzz_target() {
   for f in ${from_examples[$t]}; do cp "$f" "$corpus/example_$(basename "$f")"; done
   if [ -d fuzz/regressions/"$t" ]; then cp fuzz/regressions/"$t"/* "$corpus"/; fi
   # One process per target: the readers are single-threaded; -max_len keeps runs fast on large seeds.
-  local rc=0
-  (cd "$work" && "$OLDPWD/build-fuzz/fuzz/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -max_len=16384 \
+  local rc=0 max_len=16384
+  [ "$t" = bag ] && max_len=65536  # a bag's connection records alone hold kilobytes of message definitions
+  (cd "$work" && "$OLDPWD/build-fuzz/fuzz/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -max_len="$max_len" \
      -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/" \
      "$corpus" >"$work/$t.log" 2>&1) || rc=$?
   echo "$rc" >"$work/$t.rc"
