@@ -188,10 +188,9 @@ StudyConfig load_study_config(const std::filesystem::path& path) {
   c.trial.objective = parse_objective_params(file.section("objective"), obj_defaults);
   const ConfigSection planning = file.section("planning");
   if (planning.present()) c.trial.planner = planner_config_from_yaml(planning, preset);  // the file's preset is the base
-  const double every = c.trial.human_view_interval_s, period = c.trial.planner.mapping_period();
-  if (!(std::isfinite(every) && (every == 0.0 || every >= period * (1.0 - 1e-9)))) {
-    trial.fail("human_view_interval_s",
-               fmt::format("must be 0 (the single view) or at least one mapping period ({} s), got {}", period, every));
+  // Named by its key and line here; TrialConfig::validate holds the rule.
+  if (const std::string problem = c.trial.view_interval_problem(); !problem.empty()) {
+    trial.fail("human_view_interval_s", problem);
   }
   file.finish();
   file.top_level().checked([&] { c.trial.validate(); });

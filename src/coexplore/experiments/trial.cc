@@ -73,13 +73,16 @@ void TrialConfig::validate() const {
         "mapping rate ({} Hz) must be a whole number of Hz and at least the planning rate ({} Hz)",
         planner.mapping_rate_hz, planner.planning_rate_hz));
   }
-  // A view at most every mapping step (a finer interval would only count steps).
-  if (!(std::isfinite(human_view_interval_s) &&
-        (human_view_interval_s == 0.0 || human_view_interval_s >= planner.mapping_period() * (1.0 - 1e-9)))) {
-    throw std::invalid_argument(fmt::format("human_view_interval_s must be 0 (a single view) or at least one "
-                                            "mapping period ({} s), got {}",
-                                            planner.mapping_period(), human_view_interval_s));
+  if (const std::string problem = view_interval_problem(); !problem.empty()) {
+    throw std::invalid_argument("human_view_interval_s " + problem);
   }
+}
+
+std::string TrialConfig::view_interval_problem() const {
+  // A view at most every mapping step (a finer interval would only count steps).
+  const double every = human_view_interval_s, period = planner.mapping_period();
+  if (std::isfinite(every) && (every == 0.0 || every >= period * (1.0 - 1e-9))) return "";
+  return fmt::format("must be 0 (a single view) or at least one mapping period ({} s), got {}", period, every);
 }
 
 const HumanWalk& TrialConfig::walk_for(const std::string& env) const {

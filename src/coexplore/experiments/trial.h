@@ -53,6 +53,9 @@ struct TrialConfig {
   static TrialConfig PaperHw();
   /// Throws std::invalid_argument naming the bad value.
   void validate() const;
+  /// What is wrong with human_view_interval_s ("must be 0 (a single view) or
+  /// ..."), or "" when the loop can run it: 0, or at least one mapping period.
+  std::string view_interval_problem() const;
   /// The engine's settings for a trial in `world` (its box, and its
   /// resolution unless `resolution` is set).
   ExplorerConfig explorer_config(const World& world) const;

@@ -111,7 +111,7 @@ TEST(StudyConfigTest, HumanPathMistakesAreNamed) {
             std::string::npos);
   // Inputs that would hang the trial: a view every nanosecond, a waypoint 1e9 m away.
   EXPECT_NE(message("trial: {human_view_interval_s: 1.0e-9}\n")
-                .find("coexplore_cfg_bad.yaml:1: trial.human_view_interval_s: must be 0 (the single view) or at "
+                .find("coexplore_cfg_bad.yaml:1: trial.human_view_interval_s: must be 0 (a single view) or at "
                       "least one mapping period (0.1 s), got 1e-09"),
             std::string::npos);
   EXPECT_NE(message("human_path: {waypoints: [[-4, -6.5], [1.0e9, 0]]}\n")
