@@ -4,7 +4,8 @@
   ablation_summary.py OUT VARIANT [VARIANT ...]
 
 Reads OUT/<variant>/study/report.md (the claims table each study writes) and
-OUT/<variant>/study/trials.csv, and writes OUT/summary.md and OUT/summary.csv:
+OUT/<variant>/study/trials.csv, and writes OUT/summary.md, OUT/summary.csv and
+the figure OUT/summary.png (the verdicts of each variant as one bar):
 per variant the number of claims reproduced (and in direction only), each
 claim's verdict with our size, the collisions and the mean fallbacks per trial
 of each objective (plans taken by planning.when_uninformative or a turn or
@@ -93,6 +94,34 @@ def render(rows):
     return "\n".join(md) + "\n", buf.getvalue()
 
 
+def write_figure(rows, path):
+    """A bar per variant: its claims reproduced, in direction only and not, and its collisions."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    names = [r["name"] for r in rows]
+    counts = {k: [[v for _, _, v in r["claims"]].count(k) for r in rows]
+              for k in ("reproduced", "direction reproduced, size not", "not reproduced", "not testable")}
+    fig, ax = plt.subplots(figsize=(8, 0.45 * len(rows) + 1.9))
+    left = [0] * len(rows)
+    for key, colour in (("reproduced", "#2a9d4b"), ("direction reproduced, size not", "#e9a23b"),
+                        ("not reproduced", "#c8443c"), ("not testable", "#999999")):
+        ax.barh(names, counts[key], left=left, color=colour, label=key)
+        left = [a + b for a, b in zip(left, counts[key])]
+    for i, r in enumerate(rows):
+        if r["collisions"]:
+            ax.text(left[i] + 0.1, i, f"{r['collisions']} collisions", va="center", fontsize=8)
+    ax.invert_yaxis()
+    ax.set_xlabel(f"claims of the paper ({len(rows[0]['claims'])})")
+    ax.set_title("Ablation: the paper's claims under each variant")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=4, fontsize=7, frameon=False)
+    fig.tight_layout()
+    tmp = path + ".tmp"
+    fig.savefig(tmp, format="png", dpi=110)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
 def main():
     if len(sys.argv) < 3:
         sys.exit("usage: ablation_summary.py OUT VARIANT [VARIANT ...]")
@@ -104,6 +133,7 @@ def main():
         sys.exit(f"ablation_summary.py: {e}")
     write_atomic(os.path.join(out, "summary.md"), md)
     write_atomic(os.path.join(out, "summary.csv"), table)
+    write_figure(rows, os.path.join(out, "summary.png"))
 
 
 if __name__ == "__main__":

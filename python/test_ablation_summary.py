@@ -111,6 +111,8 @@ class SummaryTest(unittest.TestCase):
             self.assertEqual([r["variant"] for r in rows], ["baseline", "argmax"])
             self.assertEqual(rows[1]["C1_verdict"], "reproduced")
             self.assertEqual(rows[0]["fallbacks_roi_csqmi"], "300.0")
+            with open(os.path.join(d, "summary.png"), "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
 
     def test_a_missing_study_is_an_error_naming_it(self):
         with tempfile.TemporaryDirectory() as d:
