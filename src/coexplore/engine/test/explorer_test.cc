@@ -151,7 +151,7 @@ TEST_F(ExplorerTest, TrajectoryReachesThePrimitivesEndAndTheRobotHoversAfterIt) 
   EXPECT_EQ(after.yaw, p.chosen().end_state().yaw);
   EXPECT_EQ(after.v_x, 0.0);
   EXPECT_EQ(after.yaw_rate, 0.0);
-  // A time that is not finite has no reference state (NaN once read as the hover).
+  // A time that is not finite has no reference state (NaN would read as the hover).
   for (double t : {NAN, INFINITY, -INFINITY}) EXPECT_THROW((void)odd.reference_state(t), std::invalid_argument) << t;
 }
 

@@ -307,10 +307,10 @@ TEST(TrialTest, AMovingHumanSendsViewsAlongTheWalk) {
 }
 
 // Configs the trial loop cannot run are refused before it starts: a duration
-// of no whole mapping step (once a summary of 1e-300 s), one whose step count
-// overflows (1e300 s once ran no step and claimed the duration), a view
-// interval shorter than a step (1e-300 s once scheduled views for ever), a
-// walk leaving the world (once sampled for decades in an open world).
+// of no whole mapping step (1e-300 s would summarise no step), one whose step
+// count overflows (1e300 s would run no step and claim the duration), a view
+// interval shorter than a step (1e-300 s would schedule views for ever), a
+// walk leaving the world (sampling it for clearance would take decades).
 TEST(TrialTest, ConfigsTheLoopCannotRunAreRefusedBeforeItStarts) {
   auto error_of = [](const TrialConfig& c) {
     try {

@@ -31,7 +31,7 @@ def raises_one_line(fn, *needles):
         assert n in text, f"{n!r} not in {text!r}"
 
 
-RAGGED = [[0.0, 0.0, 1.0], [1.0, 2.0]]  # numpy refuses to make an array of it (once a SIGSEGV)
+RAGGED = [[0.0, 0.0, 1.0], [1.0, 2.0]]  # numpy refuses to make an array of it (a null array, if used, is a SIGSEGV)
 
 
 def test_ragged_lists_are_value_errors(seen):
@@ -82,7 +82,7 @@ def test_depths_of_nan_and_zero_are_no_return_infinities_are_refused(seen):
 
 @pytest.mark.parametrize("scale", [math.nan, -0.001, 0.0, 2.0, 1e300, math.inf])
 def test_depth_scales_no_camera_has_are_refused(scale):
-    # Once accepted: every uint16 depth became "no return" and cleared free space to max range.
+    # Accepted, every uint16 depth would be "no return" and clear free space to max range.
     raises_one_line(lambda: coexplore.Camera.d455(5.0, 2, depth_scale=scale), "Camera.d455: depth_scale must be "
                     "positive, at most 1 m per unit")
     raises_one_line(lambda: coexplore.Camera(4, 3, 2.5, 2.5, 1.5, 1.0, depth_scale=scale), "Camera: depth_scale")
@@ -94,7 +94,7 @@ def test_camera_intrinsic_errors_name_the_camera():
 
 
 def test_paths_with_a_nul_byte_are_refused(seen, tmp_path):
-    # The C++ side reads a path up to its NUL: "single\0wall" was the world "single".
+    # The C++ side reads a path up to its NUL: "single\0wall" would load the world "single".
     raises_one_line(lambda: coexplore.load_world("single\x00wall"), "path 'single' holds a NUL byte at 6")
     raises_one_line(lambda: seen.save(str(tmp_path / "a\x00b")), "holds a NUL byte")
     raises_one_line(lambda: coexplore.load_config(str(EXAMPLE) + "\x00/config.yaml"), "holds a NUL byte")

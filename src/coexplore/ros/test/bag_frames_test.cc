@@ -241,7 +241,7 @@ RecordAt first(const std::vector<RecordAt>& rs, char op) {
   throw std::logic_error("no such record");
 }
 
-// Lengths and offsets rosbag trusts inside a chunk: each lie once made it read
+// Lengths and offsets rosbag trusts inside a chunk: each lie would make it read
 // outside its buffer (an index entry naming byte 2^31 of its chunk: SIGSEGV).
 TEST(BagFramesHostile, LyingLengthsAndOffsetsAreRefusedBeforeRosbagReadsThem) {
   testing::TempDir dir;

@@ -7,12 +7,14 @@
 
 #include <cmath>
 
+#include "coexplore/base/test/test_util.h"
 #include "coexplore/sensor/frames.h"
 #include "coexplore/sim/ray_scene.h"
 #include "coexplore/sim/world.h"
 
 namespace coexplore {
 namespace {
+using testing::expect_error;
 
 const Eigen::Isometry3d kStart = camera_pose_from_yaw({0, -9, 1.85}, M_PI / 2);  // facing +y
 
@@ -69,14 +71,8 @@ TEST(HumanPath, RejectsBadWalks) {
 TEST(HumanPath, AWaypointOutsideTheWorldIsRefused) {
   const World w = make_builtin_world("single_wall");
   const HumanPath far(walk({{-4, -6.5}, {1e9, 0}}, 1.0, HeadYaw::kFollow), w.human_pose);
-  try {
-    far.check_inside(w.box);
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("waypoint 1 (1e+09, 0) at head height 1.85 lies outside the world's box"),
-              std::string::npos)
-        << e.what();
-  }
+  expect_error<std::invalid_argument>([&] { far.check_inside(w.box); },
+                                      "waypoint 1 (1e+09, 0) at head height 1.85 lies outside the world's box");
   EXPECT_NO_THROW(HumanPath(walk({{-4, -6.5}}, 1.0, HeadYaw::kFollow), w.human_pose).check_inside(w.box));
 }
 
@@ -84,12 +80,7 @@ TEST(HumanPath, AWalkThroughAWallIsRefused) {
   const World w = make_builtin_world("single_wall");  // a wall across x in [-3, 3] at y = -5
   const RayScene scene(w.mesh);
   const HumanPath through(walk({{0, 0}}, 1.0, HeadYaw::kFollow), w.human_pose);
-  try {
-    through.check_clear(scene, 0.3);
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("passes within 0.3 m"), std::string::npos) << e.what();
-  }
+  expect_error<std::invalid_argument>([&] { through.check_clear(scene, 0.3); }, "passes within 0.3 m");
   const HumanPath around(walk({{-4, -6.5}, {-5.2, -1.5}}, 1.0, HeadYaw::kFollow), w.human_pose);
   EXPECT_NO_THROW(around.check_clear(scene, 0.3));
 }
@@ -107,12 +98,7 @@ TEST(HumanPath, FarLongAndSlowWalksAreBoundedBeforeSampling) {
     const std::string m = e.what();
     EXPECT_EQ(m, "waypoint 1 (1e+15, 0) at head height 1.85 lies outside the world's box [-15, 15] x [-15, 15] x [0, 10]");
   }
-  try {
-    far.check_clear(scene, 0.3);
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("m long, more than 1000000 m"), std::string::npos) << e.what();
-  }
+  expect_error<std::invalid_argument>([&] { far.check_clear(scene, 0.3); }, "m long, more than 1000000 m");
   const HumanPath around(walk({{-4, -6.5}, {-5.2, -1.5}}, 1.0, HeadYaw::kFollow), w.human_pose);
   EXPECT_NO_THROW(around.check_inside(w.box));
   // A denormal speed: t * speed underflows, s / speed would overflow; the check samples by arc length.
