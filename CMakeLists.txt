@@ -17,6 +17,11 @@ option(COEXPLORE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 # Only the readers' libFuzzer targets, with clang (scripts/fuzz.sh: build-fuzz).
 option(COEXPLORE_FUZZ "Build only the fuzz targets of fuzz/ (needs clang)" OFF)
 
+# GCC notes that passing 32-byte vectors by value changed ABI in GCC 4.6; the
+# lane kernels (base/simd.h) are internal inline functions, so no ABI crosses.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-psabi)
+endif()
 include(cmake/Dependencies.cmake)
 if(COEXPLORE_FUZZ)
   add_subdirectory(fuzz)

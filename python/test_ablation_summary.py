@@ -63,16 +63,23 @@ class OverlayTest(unittest.TestCase):
         self.assertEqual(variants["fallback_argmax"]["planning"]["planning_rate_hz"], 1.0, "merged, not replaced")
 
     def test_world_yamls_of_a_variant_are_read_against_the_variants_file(self):
-        path = os.path.join(HERE, "..", "configs", "ablation", "variants.yaml")
-        envs = dict(ablation.load_variants(path))["small_rooms"]["study"]["environments"]
-        self.assertEqual(envs[-1], "cave", "a built-in name stays a name")
-        for e in envs[:-1]:
-            self.assertTrue(os.path.isabs(e), e)
-            self.assertTrue(os.path.isfile(e), e)
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, "base.yaml"), "w") as f:
+                f.write("study: {seeds: 30, environments: [single_wall]}\n")
+            with open(os.path.join(d, "variants.yaml"), "w") as f:
+                f.write("base: base.yaml\nvariants:\n  mine: {study: {environments: [w/a.yaml, cave]}}\n")
+            envs = dict(ablation.load_variants(os.path.join(d, "variants.yaml")))["mine"]["study"]["environments"]
+            self.assertEqual(envs, [os.path.join(d, "w", "a.yaml"), "cave"], "a built-in name stays a name")
         keys = {"study": {"environments": ["w/a.yaml", "single_wall"], "seeds": 2}}
         self.assertEqual(ablation.rooted_worlds(keys, "/x")["study"],
                          {"environments": ["/x/w/a.yaml", "single_wall"], "seeds": 2})
         self.assertEqual(keys["study"]["environments"][0], "w/a.yaml", "the keys are not modified")
+
+    def test_the_small_rooms_variant_uses_the_built_in_small_rooms(self):
+        path = os.path.join(HERE, "..", "configs", "ablation", "variants.yaml")
+        envs = dict(ablation.load_variants(path))["small_rooms"]["study"]["environments"]
+        self.assertEqual(envs, ["room_small_single_wall", "room_small_two_walls", "room_small_multiple_obstacles",
+                                "cave"])
 
     def test_bad_names_and_seeds_are_refused_naming_the_file(self):
         with tempfile.TemporaryDirectory() as d:

@@ -29,9 +29,21 @@ variants:
   # The FoV percentage as a share of the image's area, not of each side.
   fov_of_area: {human: {fov_fraction_of: area}}
   # The paper's rooms are "room_small_*": ours fill the whole 30 x 30 x 10 m map
-  # box. The same obstacles in a 16 x 20 x 5 m room inside the box
-  # (python/small_rooms.py wrote worlds/); the cave as it is.
+  # box. The built-in room_small_* worlds hold the same obstacles in a
+  # 16 x 20 x 5 m room inside the box; the cave as it is.
   small_rooms:
     study:
-      environments: [worlds/room_small_single_wall.yaml, worlds/room_small_two_walls.yaml,
-                     worlds/room_small_multiple_obstacles.yaml, cave]
+      environments: &small_rooms [room_small_single_wall, room_small_two_walls, room_small_multiple_obstacles,
+                                  cave]
+  # The single choices that reproduced the most claims, each in the small rooms.
+  small_rooms+fov_of_area:
+    study: {environments: *small_rooms}
+    human: {fov_fraction_of: area}
+  small_rooms+model_pmin_0.07_pmiss_0.3:
+    study: {environments: *small_rooms}
+    robot: {occupancy: {p_min: 0.07, p_miss: 0.3}}
+    human: {occupancy: {p_miss: 0.3}}
+  small_rooms+fov_of_area+model_pmin_0.07_pmiss_0.3:
+    study: {environments: *small_rooms}
+    human: {fov_fraction_of: area, occupancy: {p_miss: 0.3}}
+    robot: {occupancy: {p_min: 0.07, p_miss: 0.3}}

@@ -33,8 +33,6 @@ namespace {
 
 using io_detail::escape_control;
 
-std::string rooted(const std::string& topic) { return topic.empty() || topic[0] == '/' ? topic : "/" + topic; }
-
 // Unmatched images or infos kept per stream while waiting for their partner:
 // a pair is recorded a few messages apart at most.
 constexpr size_t kMaxUnmatched = 16;
@@ -156,7 +154,7 @@ Eigen::Isometry3d pose_of(const BagFrames::Entry& e) {
 }  // namespace
 
 std::string camera_info_topic(const std::string& image_topic) {
-  const std::string t = rooted(image_topic);
+  const std::string t = rooted_topic(image_topic);
   const size_t slash = t.find_last_of('/');
   return t.substr(0, slash + 1) + "camera_info";
 }
@@ -220,8 +218,8 @@ BagFrames::BagFrames(const std::filesystem::path& path, const BagTopics& topics,
       for (const auto& t : msg->transforms) tf.setTransform(t, "bag", m.getTopic() == "/tf_static");
     }
     // Pass 2: the image / camera info pairs, in the bag's order.
-    const std::map<std::string, Pairing*> image_topics = {{rooted(topics.human), &human},
-                                                          {rooted(topics.robot), &robot}};
+    const std::map<std::string, Pairing*> image_topics = {{rooted_topic(topics.human), &human},
+                                                          {rooted_topic(topics.robot), &robot}};
     const std::map<std::string, Pairing*> info_topics = {{camera_info_topic(topics.human), &human},
                                                          {camera_info_topic(topics.robot), &robot}};
     std::vector<std::string> wanted;
@@ -286,7 +284,7 @@ DepthFrame BagFrames::load(size_t i) const {
     return frame_from_messages(*image, *bag_->infos[i], pose_of(e), e.camera, topics_.depth_scale);
   } catch (const std::exception& err) {
     throw std::runtime_error(fmt::format("{}: image {} of {} (t = {}) no longer reads: {}", path_.string(), e.number,
-                                         rooted(e.stream == LiveStream::kHuman ? topics_.human : topics_.robot), e.t,
+                                         rooted_topic(e.stream == LiveStream::kHuman ? topics_.human : topics_.robot), e.t,
                                          escape_control(err.what())));
   }
 }
@@ -297,5 +295,7 @@ BagReport for_each_bag_frame(const std::filesystem::path& bag, const BagTopics& 
   for (size_t i = 0; i < frames.frames().size(); ++i) visit(frames.frames()[i].stream, frames.load(i));
   return frames.report();
 }
+
+std::string rooted_topic(const std::string& topic) { return topic.empty() || topic[0] == '/' ? topic : "/" + topic; }
 
 }  // namespace coexplore::ros1

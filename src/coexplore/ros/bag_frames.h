@@ -20,6 +20,9 @@
 
 namespace coexplore::ros1 {
 
+/// `topic` with a leading '/': a bag stores its topics rooted, a user may leave it out.
+std::string rooted_topic(const std::string& topic);
+
 /// Which topics and frames of a bag to read.
 struct BagTopics {
   /// Image topics; each camera's CameraInfo is the sibling topic camera_info

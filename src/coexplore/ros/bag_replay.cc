@@ -11,13 +11,11 @@
 namespace coexplore::ros1 {
 namespace {
 
-std::string rooted(const std::string& topic) { return topic.empty() || topic[0] == '/' ? topic : "/" + topic; }
-
 // One stream of the bag as a replay stream, frames in stamp order.
 ReplayStream bag_stream(const std::shared_ptr<const BagFrames>& bag, LiveStream which, const std::string& topic) {
   const BagReport::Stream& n = which == LiveStream::kHuman ? bag->report().human_stream : bag->report().robot_stream;
   ReplayStream out;
-  out.source = fmt::format("{}:{}", bag->path().string(), rooted(topic));
+  out.source = fmt::format("{}:{}", bag->path().string(), rooted_topic(topic));
   out.total = n.frames + n.dropped_no_pose + n.unmatched + n.bad;
   out.skipped = {{"skipped_no_transform", n.dropped_no_pose}, {"skipped_unpaired", n.unmatched},
                  {"skipped_bad_message", n.bad}};
@@ -40,7 +38,7 @@ ReplayStream bag_stream(const std::shared_ptr<const BagFrames>& bag, LiveStream 
 ReplayInput bag_replay_input(const std::filesystem::path& path, const BagTopics& topics, const ReplayConfig& config) {
   const auto bag = std::make_shared<const BagFrames>(path, topics, config.engine.map);
   const auto listed = bag->topics();
-  for (const std::string& t : {rooted(topics.human), rooted(topics.robot)}) {
+  for (const std::string& t : {rooted_topic(topics.human), rooted_topic(topics.robot)}) {
     const bool held = std::any_of(listed.begin(), listed.end(), [&](const auto& p) { return p.first == t; });
     if (held) continue;
     // The bag's own names, escaped and at most 20 of them: one line whatever it holds.

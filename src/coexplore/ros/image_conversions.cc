@@ -12,10 +12,8 @@
 namespace coexplore::ros1 {
 namespace {
 
-[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
-
 void check_finite(double v, const char* field) {
-  if (!std::isfinite(v)) fail(fmt::format("{} is not finite ({})", field, v));
+  if (!std::isfinite(v)) throw std::invalid_argument(fmt::format("{} is not finite ({})", field, v));
 }
 
 // Reads one `T` stored in the image's byte order at p.
@@ -36,29 +34,29 @@ T read_value(const uint8_t* p, bool big_endian) {
 double seconds(const ros::Time& t) { return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nsec); }
 
 ros::Time stamp(double t) {
-  if (!(t >= 0 && t < 4.0e9)) fail(fmt::format("time {} s is not a ROS 1 stamp (0 <= t < 4e9)", t));
+  if (!(t >= 0 && t < 4.0e9)) throw std::invalid_argument(fmt::format("time {} s is not a ROS 1 stamp (0 <= t < 4e9)", t));
   return ros::Time().fromSec(t);
 }
 
 DepthImage depth_from_image(const sensor_msgs::Image& image, double depth_scale) {
   const bool u16 = image.encoding == "16UC1" || image.encoding == "mono16";
   if (!u16 && image.encoding != "32FC1") {
-    fail(fmt::format("depth image encoding '{}' is not 16UC1 or 32FC1", image.encoding));
+    throw std::invalid_argument(fmt::format("depth image encoding '{}' is not 16UC1 or 32FC1", image.encoding));
   }
   if (u16) {
     try {
       check_depth_scale(depth_scale);
     } catch (const std::invalid_argument& e) {
-      fail(fmt::format("{} (a 16UC1 image)", e.what()));
+      throw std::invalid_argument(fmt::format("{} (a 16UC1 image)", e.what()));
     }
   }
   const size_t bytes = u16 ? 2 : 4;
-  if (image.width == 0 || image.height == 0) fail(fmt::format("depth image is {}x{}", image.width, image.height));
+  if (image.width == 0 || image.height == 0) throw std::invalid_argument(fmt::format("depth image is {}x{}", image.width, image.height));
   if (image.step < image.width * bytes) {
-    fail(fmt::format("depth image step {} is shorter than a row ({} x {} bytes)", image.step, image.width, bytes));
+    throw std::invalid_argument(fmt::format("depth image step {} is shorter than a row ({} x {} bytes)", image.step, image.width, bytes));
   }
   if (image.data.size() < static_cast<size_t>(image.step) * image.height) {
-    fail(fmt::format("depth image holds {} bytes, {} rows of {} need {}", image.data.size(), image.height,
+    throw std::invalid_argument(fmt::format("depth image holds {} bytes, {} rows of {} need {}", image.data.size(), image.height,
                      image.step, static_cast<size_t>(image.step) * image.height));
   }
   DepthImage d{static_cast<int>(image.width), static_cast<int>(image.height), {}};
@@ -81,15 +79,15 @@ DepthImage depth_from_image(const sensor_msgs::Image& image, double depth_scale)
 
 sensor_msgs::Image image_from_depth(const DepthImage& depth, const std::string& encoding, double depth_scale) {
   if (depth.width <= 0 || depth.height <= 0 || depth.depth.size() != static_cast<size_t>(depth.width) * depth.height) {
-    fail(fmt::format("depth image {}x{} holds {} values", depth.width, depth.height, depth.depth.size()));
+    throw std::invalid_argument(fmt::format("depth image {}x{} holds {} values", depth.width, depth.height, depth.depth.size()));
   }
   const bool u16 = encoding == "16UC1";
-  if (!u16 && encoding != "32FC1") fail(fmt::format("encoding '{}' is not 16UC1 or 32FC1", encoding));
+  if (!u16 && encoding != "32FC1") throw std::invalid_argument(fmt::format("encoding '{}' is not 16UC1 or 32FC1", encoding));
   if (u16) {
     try {
       check_depth_scale(depth_scale);
     } catch (const std::invalid_argument& e) {
-      fail(fmt::format("{} (a 16UC1 image)", e.what()));
+      throw std::invalid_argument(fmt::format("{} (a 16UC1 image)", e.what()));
     }
   }
   sensor_msgs::Image img;
@@ -116,17 +114,17 @@ sensor_msgs::Image image_from_depth(const DepthImage& depth, const std::string& 
 
 DepthCamera camera_from_info(const sensor_msgs::CameraInfo& info, const DepthCamera& configured) {
   for (size_t i = 0; i < info.D.size(); ++i) {
-    if (info.D[i] != 0.0) fail(fmt::format("camera_info D[{}] = {}: depth images must be rectified", i, info.D[i]));
+    if (info.D[i] != 0.0) throw std::invalid_argument(fmt::format("camera_info D[{}] = {}: depth images must be rectified", i, info.D[i]));
   }
-  if (info.K[1] != 0.0) fail(fmt::format("camera_info K has skew {}", info.K[1]));
+  if (info.K[1] != 0.0) throw std::invalid_argument(fmt::format("camera_info K has skew {}", info.K[1]));
   if (info.binning_x > 1 || info.binning_y > 1) {
-    fail(fmt::format("camera_info binning {}x{} is not supported", info.binning_x, info.binning_y));
+    throw std::invalid_argument(fmt::format("camera_info binning {}x{} is not supported", info.binning_x, info.binning_y));
   }
   if (info.roi.width != 0 && (info.roi.width != info.width || info.roi.height != info.height)) {
-    fail(fmt::format("camera_info roi {}x{} is not the whole image", info.roi.width, info.roi.height));
+    throw std::invalid_argument(fmt::format("camera_info roi {}x{} is not the whole image", info.roi.width, info.roi.height));
   }
   if (info.width == 0 || info.height == 0 || info.width > 1u << 16 || info.height > 1u << 16) {
-    fail(fmt::format("camera_info size {}x{}", info.width, info.height));
+    throw std::invalid_argument(fmt::format("camera_info size {}x{}", info.width, info.height));
   }
   Intrinsics k;
   k.width = static_cast<int>(info.width);
@@ -155,7 +153,7 @@ DepthFrame frame_from_image(const sensor_msgs::Image& image, const DepthCamera& 
                             const Eigen::Isometry3d& world_from_camera, double depth_scale) {
   const Intrinsics& k = camera.intrinsics();
   if (image.width != static_cast<uint32_t>(k.width) || image.height != static_cast<uint32_t>(k.height)) {
-    fail(fmt::format("image is {}x{}, the camera {}x{}", image.width, image.height, k.width, k.height));
+    throw std::invalid_argument(fmt::format("image is {}x{}, the camera {}x{}", image.width, image.height, k.width, k.height));
   }
   return DepthFrame{seconds(image.header.stamp), world_from_camera, depth_from_image(image, depth_scale), camera};
 }
@@ -164,11 +162,11 @@ DepthFrame frame_from_messages(const sensor_msgs::Image& image, const sensor_msg
                                const Eigen::Isometry3d& world_from_camera, const DepthCamera& configured,
                                double depth_scale) {
   if (image.header.stamp != info.header.stamp) {
-    fail(fmt::format("image stamp {} s and camera_info stamp {} s differ", seconds(image.header.stamp),
+    throw std::invalid_argument(fmt::format("image stamp {} s and camera_info stamp {} s differ", seconds(image.header.stamp),
                      seconds(info.header.stamp)));
   }
   if (image.width != info.width || image.height != info.height) {
-    fail(fmt::format("image is {}x{}, camera_info says {}x{}", image.width, image.height, info.width, info.height));
+    throw std::invalid_argument(fmt::format("image is {}x{}, camera_info says {}x{}", image.width, image.height, info.width, info.height));
   }
   return frame_from_image(image, camera_from_info(info, configured), world_from_camera, depth_scale);
 }
@@ -176,8 +174,8 @@ DepthFrame frame_from_messages(const sensor_msgs::Image& image, const sensor_msg
 Eigen::Isometry3d isometry(const geometry_msgs::Transform& tf) {
   const Eigen::Vector3d p(tf.translation.x, tf.translation.y, tf.translation.z);
   Eigen::Quaterniond q(tf.rotation.w, tf.rotation.x, tf.rotation.y, tf.rotation.z);
-  if (!p.allFinite()) fail("transform translation is not finite");
-  if (!q.coeffs().allFinite() || q.norm() < 1e-6) fail("transform rotation is not a quaternion (zero or not finite)");
+  if (!p.allFinite()) throw std::invalid_argument("transform translation is not finite");
+  if (!q.coeffs().allFinite() || q.norm() < 1e-6) throw std::invalid_argument("transform rotation is not a quaternion (zero or not finite)");
   q.normalize();
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = q.toRotationMatrix();
@@ -186,7 +184,7 @@ Eigen::Isometry3d isometry(const geometry_msgs::Transform& tf) {
 }
 
 geometry_msgs::Transform transform(const Eigen::Isometry3d& pose) {
-  if (!pose.matrix().allFinite()) fail("pose is not finite");
+  if (!pose.matrix().allFinite()) throw std::invalid_argument("pose is not finite");
   const Eigen::Quaterniond q(pose.linear());
   geometry_msgs::Transform tf;
   tf.translation.x = pose.translation().x();

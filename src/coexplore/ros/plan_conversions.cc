@@ -13,8 +13,6 @@
 namespace coexplore::ros1 {
 namespace {
 
-[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
-
 // A geometry_msgs Point or Vector3 of v.
 template <typename Msg>
 Msg xyz(const Eigen::Vector3d& v) {
@@ -90,7 +88,7 @@ std::vector<TimedState> states_from_trajectory(const trajectory_msgs::MultiDOFJo
   for (size_t i = 0; i < traj.points.size(); ++i) {
     const auto& pt = traj.points[i];
     if (pt.transforms.size() != 1 || pt.velocities.size() != 1 || pt.accelerations.size() > 1) {
-      fail(fmt::format("trajectory point {} has {} transforms, {} velocities and {} accelerations, expected one "
+      throw std::invalid_argument(fmt::format("trajectory point {} has {} transforms, {} velocities and {} accelerations, expected one "
                        "each (accelerations optional)",
                        i, pt.transforms.size(), pt.velocities.size(), pt.accelerations.size()));
     }
@@ -111,8 +109,8 @@ std::vector<TimedState> states_from_trajectory(const trajectory_msgs::MultiDOFJo
       s.a_z = a.linear.z;
       s.yaw_accel = a.angular.z;
     }
-    if (!s.finite() || !std::isfinite(ts.t)) fail(fmt::format("trajectory point {} is not finite", i));
-    if (!out.empty() && ts.t < out.back().t) fail(fmt::format("trajectory point {} goes back in time", i));
+    if (!s.finite() || !std::isfinite(ts.t)) throw std::invalid_argument(fmt::format("trajectory point {} is not finite", i));
+    if (!out.empty() && ts.t < out.back().t) throw std::invalid_argument(fmt::format("trajectory point {} goes back in time", i));
     out.push_back(ts);
   }
   return out;
@@ -191,20 +189,20 @@ std::vector<Eigen::Vector3f> points_from_cloud(const sensor_msgs::PointCloud2& c
     for (int a = 0; a < 3; ++a) {
       if (f.name != names[a]) continue;
       if (f.datatype != sensor_msgs::PointField::FLOAT32 || f.count != 1) {
-        fail(fmt::format("point cloud field {} is not one float32", f.name));
+        throw std::invalid_argument(fmt::format("point cloud field {} is not one float32", f.name));
       }
-      if (f.offset + 4 > cloud.point_step) fail(fmt::format("point cloud field {} lies outside the point", f.name));
+      if (f.offset + 4 > cloud.point_step) throw std::invalid_argument(fmt::format("point cloud field {} lies outside the point", f.name));
       offset[a] = static_cast<int>(f.offset);
     }
   }
   for (int a = 0; a < 3; ++a) {
-    if (offset[a] < 0) fail(fmt::format("point cloud has no {} field", names[a]));
+    if (offset[a] < 0) throw std::invalid_argument(fmt::format("point cloud has no {} field", names[a]));
   }
-  if (cloud.is_bigendian != (std::endian::native == std::endian::big)) fail("point cloud byte order is not the host's");
+  if (cloud.is_bigendian != (std::endian::native == std::endian::big)) throw std::invalid_argument("point cloud byte order is not the host's");
   const size_t n = static_cast<size_t>(cloud.width) * cloud.height;
   if (cloud.row_step < static_cast<uint64_t>(cloud.point_step) * cloud.width ||
       cloud.data.size() < static_cast<size_t>(cloud.row_step) * cloud.height) {
-    fail(fmt::format("point cloud holds {} bytes, too few for {} x {} points of {} bytes", cloud.data.size(),
+    throw std::invalid_argument(fmt::format("point cloud holds {} bytes, too few for {} x {} points of {} bytes", cloud.data.size(),
                      cloud.width, cloud.height, cloud.point_step));
   }
   std::vector<Eigen::Vector3f> out(n);

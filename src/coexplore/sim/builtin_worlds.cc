@@ -45,10 +45,21 @@ void add_block(TriangleMesh& m, double x, double y, double sx, double sy, double
             /*inward=*/false);
 }
 
-World base_sim_world(std::string name, std::string description) {
+// The room a simulated world's obstacles stand in: the whole map box (the
+// paper's 30 x 30 x 10 m) or a 16 x 20 x 5 m room inside it. The paper gives no
+// room size, but its figure files name its rooms room_small_*; how much map
+// entropy a robot can remove in 600 s depends on it (DECISIONS.md, Ablation).
+enum class RoomSize { kWholeBox, kSmall };
+
+// The small room: the human and the robot's start box inside, 17.5 m of room
+// ahead of the human, 5 m high.
+const Eigen::AlignedBox3d kSmallRoom(V3(-8.0, -11.5, kFloor), V3(8.0, 8.5, kFloor + 5.0));
+
+World base_sim_world(const std::string& layout, RoomSize size, std::string description) {
   World w;
-  w.name = std::move(name);
-  w.description = std::move(description);
+  w.name = size == RoomSize::kSmall ? "room_small_" + layout : layout;
+  w.description = size == RoomSize::kSmall ? "16 x 20 x 5 m room inside the map box; " + description
+                                           : "29.7 x 29.7 x 9.7 m room; " + description;
   w.box = kSimBox;
   w.resolution = 0.3;
   w.human_pose = camera_pose_from_yaw(kHuman, kHumanYaw);
@@ -56,36 +67,34 @@ World base_sim_world(std::string name, std::string description) {
   w.robot_start_box = robot_start_box_around(kHuman, kSimBox);
   w.human_range = 10.0;
   w.human_fov_fraction = 0.4;
-  w.mesh = room(kSimBox, kInset);
+  w.mesh = size == RoomSize::kSmall ? room(kSmallRoom, 0.0) : room(kSimBox, kInset);
   return w;
 }
 
-World single_wall() {
-  World w = base_sim_world("single_wall",
-                           "29.7 x 29.7 x 9.7 m room; one 6 x 0.4 x 4 m wall 4 m in front of the human");
+World single_wall(RoomSize size) {
+  World w = base_sim_world("single_wall", size, "one 6 x 0.4 x 4 m wall 4 m in front of the human");
   add_block(w.mesh, 0.0, -5.0, 6.0, 0.4, 4.0);
   return w;
 }
 
-World two_walls() {
-  World w = base_sim_world("two_walls",
-                           "room; a near wall 3 m ahead hiding the ROI's -x half, a far wall 7 m ahead "
-                           "hiding its +x half");
+World two_walls(RoomSize size) {
+  World w = base_sim_world("two_walls", size,
+                           "a near wall 3 m ahead hiding the ROI's -x half, a far wall 7 m ahead hiding its +x half");
   add_block(w.mesh, -1.35, -6.0, 3.3, 0.4, 4.0);  // x in [-3.0, 0.3], 3 m ahead
   add_block(w.mesh, 2.8, -2.0, 4.0, 0.4, 4.0);    // x in [0.8, 4.8], 7 m ahead
   return w;
 }
 
-World multiple_obstacles() {
-  World w = base_sim_world("multiple_obstacles",
-                           "room; seven 1.4 x 1.4 m pillars (3-5 m tall) in three staggered rows "
-                           "3.6-10.8 m ahead, 2.2 m gaps");
-  const double size = 1.4;
+World multiple_obstacles(RoomSize size) {
+  World w = base_sim_world("multiple_obstacles", size,
+                           "seven 1.4 x 1.4 m pillars (3-5 m tall) in three staggered rows 3.6-10.8 m ahead, "
+                           "2.2 m gaps");
+  const double side = 1.4;
   struct Pillar { double x, y, h; };
   const Pillar pillars[] = {{-1.8, -5.4, 4.0}, {1.8, -5.4, 3.0},                     // row 1
                             {-3.6, -1.8, 5.0}, {0.0, -1.8, 4.0}, {3.6, -1.8, 3.0},  // row 2
                             {-1.8, 1.8, 3.0},  {1.8, 1.8, 5.0}};                     // row 3
-  for (const auto& p : pillars) add_block(w.mesh, p.x, p.y, size, size, p.h);
+  for (const auto& p : pillars) add_block(w.mesh, p.x, p.y, side, side, p.h);
   return w;
 }
 
@@ -133,16 +142,20 @@ World make_cave_world(uint64_t seed) {
 }
 
 const std::vector<std::string>& builtin_world_names() {
-  static const std::vector<std::string> names = {"single_wall", "two_walls", "multiple_obstacles", "cave",
-                                                 "arena"};
+  static const std::vector<std::string> names = {
+      "single_wall", "two_walls", "multiple_obstacles", "room_small_single_wall", "room_small_two_walls",
+      "room_small_multiple_obstacles", "cave", "arena"};
   return names;
 }
 
 World make_builtin_world(const std::string& name) {
   World w;
-  if (name == "single_wall") w = single_wall();
-  else if (name == "two_walls") w = two_walls();
-  else if (name == "multiple_obstacles") w = multiple_obstacles();
+  if (name == "single_wall") w = single_wall(RoomSize::kWholeBox);
+  else if (name == "two_walls") w = two_walls(RoomSize::kWholeBox);
+  else if (name == "multiple_obstacles") w = multiple_obstacles(RoomSize::kWholeBox);
+  else if (name == "room_small_single_wall") w = single_wall(RoomSize::kSmall);
+  else if (name == "room_small_two_walls") w = two_walls(RoomSize::kSmall);
+  else if (name == "room_small_multiple_obstacles") w = multiple_obstacles(RoomSize::kSmall);
   else if (name == "cave") w = make_cave_world(1);
   else if (name == "arena") w = arena();
   else if (name.rfind("cave:", 0) == 0) {

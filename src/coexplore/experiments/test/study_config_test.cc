@@ -156,7 +156,8 @@ TEST(StudyConfigTest, WorldYamlsAreKeyedByTheirWorldsName) {
     return std::string("no error");
   };
   EXPECT_EQ(message("[sub/none.yaml]"), f + ":2: study.environments: 'sub/none.yaml' is neither a built-in environment "
-            "(single_wall, two_walls, multiple_obstacles, cave, arena) nor a world YAML (" +
+            "(single_wall, two_walls, multiple_obstacles, room_small_single_wall, room_small_two_walls, "
+            "room_small_multiple_obstacles, cave, arena) nor a world YAML (" +
             (dir / "sub/none.yaml").string() + " does not exist)");
   EXPECT_EQ(message("[sub/cave.yaml]"), f + ":2: study.environments: world 'cave' of sub/cave.yaml has a built-in "
             "environment's name; set another 'name'");

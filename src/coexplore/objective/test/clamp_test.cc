@@ -11,12 +11,14 @@
 #include "coexplore/map/ray_caster.h"
 #include "coexplore/objective/evaluate.h"
 #include "coexplore/objective/objective.h"
+#include "coexplore/objective/test/test_objectives.h"
 #include "coexplore/sensor/frames.h"
 
 namespace coexplore {
 namespace {
 
-constexpr const char* kAll[] = {"csqmi", "roi_csqmi", "oavi"};
+using test::kAllObjectives;
+using test::make_test_objective;
 
 GridGeometry geometry() { return GridGeometry({0, 0, 0}, {9, 9, 3}, 0.3); }
 
@@ -30,10 +32,6 @@ OccupancyGrid missed(const GridGeometry& g, int misses) {
     m.set_roi(i, true);
   }
   return m;
-}
-
-std::unique_ptr<Objective> make(std::string_view name, const GridGeometry& g, ObjectiveParams p = {}) {
-  return make_objective(name, p, DepthCamera::D455(5.0, 2), g);
 }
 
 TEST(ClampedCells, CellOccupancyAtTheClampingBounds) {
@@ -67,8 +65,8 @@ TEST(ClampedCells, ClampedFreeRaysScoreFarBelowUnknownRays) {
   const OccupancyGrid unknown = missed(g, 0), clamped = missed(g, 10);
   ASSERT_EQ(clamped.log_odds(0), OccupancyModel().l_min());
   const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(5, 15, 5)), 0.0);
-  for (const char* name : kAll) {
-    const auto obj = make(name, g);
+  for (const char* name : kAllObjectives) {
+    const auto obj = make_test_objective(name, g);
     const double u = obj->score(unknown, pose), c = obj->score(clamped, pose);
     EXPECT_GT(u, 1.0) << name;
     EXPECT_LT(c, 1e-3 * u) << name << ": clamped " << c << " unknown " << u;
@@ -94,10 +92,10 @@ TEST(ClampedCells, SwitchOffKeepsThePlainFormula) {
     elsewhere.set_log_odds(i, clamped.log_odds(i));
     elsewhere.set_roi(i, clamped.roi(i));
   }
-  for (const char* name : kAll) {
-    EXPECT_EQ(make(name, g, off)->score(clamped, pose), make(name, g)->score(elsewhere, pose)) << name;
+  for (const char* name : kAllObjectives) {
+    EXPECT_EQ(make_test_objective(name, g, off)->score(clamped, pose), make_test_objective(name, g)->score(elsewhere, pose)) << name;
   }
-  EXPECT_GT(make("csqmi", g, off)->score(clamped, pose), make("csqmi", g, off)->score(unknown, pose));
+  EXPECT_GT(make_test_objective("csqmi", g, off)->score(clamped, pose), make_test_objective("csqmi", g, off)->score(unknown, pose));
   const RayPattern rays = viewpoint_ray_pattern(off, DepthCamera::D455(5.0, 2), g);
   EXPECT_GT(evaluate_viewpoint(clamped, pose, rays, off).oavi.uncertainty,
             evaluate_viewpoint(unknown, pose, rays, off).oavi.uncertainty);
@@ -164,9 +162,9 @@ TEST(ClampedCells, TruncationAtCertainOccupiedCellsIsExact) {
     EXPECT_NEAR(ev.oavi.uncertainty, ref.oavi.uncertainty, 1e-12 * ref.oavi.uncertainty) << yaw;
     EXPECT_NEAR(ev.oavi.roi, ref.oavi.roi, 1e-9) << yaw;
     EXPECT_NEAR(ev.oavi.proximity, ref.oavi.proximity, 1e-9) << yaw;
-    EXPECT_NEAR(make("csqmi", g)->score(m, pose), ref.csqmi, 1e-9 * ref.csqmi);
-    EXPECT_NEAR(make("roi_csqmi", g)->score(m, pose), ref.roi_csqmi, 1e-9 * ref.roi_csqmi);
-    EXPECT_NEAR(make("oavi", g)->score(m, pose), ref.oavi.oavi, 1e-12 * ref.oavi.oavi);
+    EXPECT_NEAR(make_test_objective("csqmi", g)->score(m, pose), ref.csqmi, 1e-9 * ref.csqmi);
+    EXPECT_NEAR(make_test_objective("roi_csqmi", g)->score(m, pose), ref.roi_csqmi, 1e-9 * ref.roi_csqmi);
+    EXPECT_NEAR(make_test_objective("oavi", g)->score(m, pose), ref.oavi.oavi, 1e-12 * ref.oavi.oavi);
   }
 }
 

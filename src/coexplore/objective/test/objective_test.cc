@@ -11,13 +11,15 @@
 #include "coexplore/map/test/ray_reference.h"
 #include "coexplore/objective/evaluate.h"
 #include "coexplore/objective/objective.h"
+#include "coexplore/objective/test/test_objectives.h"
 #include "coexplore/base/simd.h"
 #include "coexplore/sensor/frames.h"
 
 namespace coexplore {
 namespace {
 
-constexpr const char* kAll[] = {"csqmi", "roi_csqmi", "oavi"};
+using test::kAllObjectives;
+using test::make_test_objective;
 
 GridGeometry small_geometry() { return GridGeometry({0, 0, 0}, {9, 9, 3}, 0.3); }
 
@@ -28,10 +30,6 @@ OccupancyGrid filled(const GridGeometry& g, bool known_free, bool roi) {
     if (roi) m.set_roi(i, true);
   }
   return m;
-}
-
-std::unique_ptr<Objective> make(std::string_view name, const GridGeometry& g, ObjectiveParams p = {}) {
-  return make_objective(name, p, DepthCamera::D455(5.0, 2), g);
 }
 
 TEST(RayPattern, CameraGridCoversTheFieldOfView) {
@@ -192,8 +190,8 @@ TEST(Objectives, KnownCellsScoreFarBelowUnknownCells) {
   const GridGeometry g = small_geometry();
   const OccupancyGrid unknown = filled(g, false, true), known = filled(g, true, true);
   const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(5, 15, 5)), 0.0);
-  for (const char* name : kAll) {
-    const auto obj = make(name, g);
+  for (const char* name : kAllObjectives) {
+    const auto obj = make_test_objective(name, g);
     const double u = obj->score(unknown, pose), k = obj->score(known, pose);
     EXPECT_GT(u, 0.0) << name;
     EXPECT_LT(k, 0.2 * u) << name << ": known " << k << " unknown " << u;
@@ -207,7 +205,7 @@ TEST(Objectives, ZeroLengthRaysScoreZero) {
   p.max_range = 0.1;  // never leaves the sensor's own cell (centre to face: 0.15 m)
   p.ray_spacing = 0.1;
   const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(5, 15, 5)), 0.3);
-  for (const char* name : kAll) EXPECT_EQ(make(name, g, p)->score(m, pose), 0.0) << name;
+  for (const char* name : kAllObjectives) EXPECT_EQ(make_test_objective(name, g, p)->score(m, pose), 0.0) << name;
 }
 
 TEST(Objectives, RoiCsqmiEqualsCsqmiWhenAllRoiAndZeroWhenNone) {
@@ -223,7 +221,7 @@ TEST(Objectives, RoiCsqmiEqualsCsqmiWhenAllRoiAndZeroWhenNone) {
     }
     all.set_roi(i, true);
   }
-  const auto csqmi = make("csqmi", g), roi = make("roi_csqmi", g);
+  const auto csqmi = make_test_objective("csqmi", g), roi = make_test_objective("roi_csqmi", g);
   for (double yaw : {0.0, 1.0, 2.5, -2.0}) {
     const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(15, 15, 5)), yaw);
     EXPECT_EQ(roi->score(all, pose), csqmi->score(all, pose));
@@ -235,8 +233,8 @@ TEST(Objectives, RoiCsqmiEqualsCsqmiWhenAllRoiAndZeroWhenNone) {
 TEST(Objectives, ViewpointOutsideTheMapThrows) {
   const GridGeometry g = small_geometry();
   const OccupancyGrid m(g);
-  for (const char* name : kAll) {
-    const auto obj = make(name, g);
+  for (const char* name : kAllObjectives) {
+    const auto obj = make_test_objective(name, g);
     EXPECT_THROW(obj->score(m, camera_pose_from_yaw({-0.1, 1, 1}, 0)), std::invalid_argument);
     EXPECT_THROW(obj->score(m, camera_pose_from_yaw({1, 1, 3.0}, 0)), std::invalid_argument);
     const std::vector<Eigen::Isometry3d> vps{camera_pose_from_yaw({1, 1, 1}, 0),
@@ -253,15 +251,15 @@ TEST(Objectives, ViewpointOutsideTheMapThrows) {
 TEST(Objectives, FactoryRejectsUnknownNamesAndBadParams) {
   const GridGeometry g = small_geometry();
   try {
-    make("entropy", g);
+    make_test_objective("entropy", g);
     ADD_FAILURE() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'entropy'"), std::string::npos) << e.what();
   }
   ObjectiveParams p;
   p.alpha_roi = -0.1;
-  EXPECT_THROW(make("oavi", g, p), std::invalid_argument);
-  for (const char* name : kAll) EXPECT_EQ(make(name, g)->name(), name);
+  EXPECT_THROW(make_test_objective("oavi", g, p), std::invalid_argument);
+  for (const char* name : kAllObjectives) EXPECT_EQ(make_test_objective(name, g)->name(), name);
 }
 
 TEST(Objectives, PlanarMapUsesTheFan) {
@@ -275,7 +273,7 @@ TEST(Objectives, PlanarMapUsesTheFan) {
   Eigen::Isometry3d vp = Eigen::Isometry3d::Identity();
   vp.translation() = g.center(CellIndex(15, 15, 0));
   // Omnidirectional: the orientation does not matter.
-  const auto obj = make("oavi", g, p);
+  const auto obj = make_test_objective("oavi", g, p);
   Eigen::Isometry3d turned = camera_pose_from_yaw(vp.translation(), 0.7);
   EXPECT_EQ(obj->score(m, vp), obj->score(m, turned));
   EXPECT_GT(obj->score(m, vp), 0.0);
@@ -296,8 +294,8 @@ TEST(ScoreViewpoints, SameResultForOneAndManyThreads) {
     vps.push_back(camera_pose_from_yaw({0.5 + 11 * u(rng), 0.5 + 11 * u(rng), 0.5 + 3 * u(rng)},
                                        6.28 * u(rng)));
   }
-  for (const char* name : kAll) {
-    const auto obj = make(name, g);
+  for (const char* name : kAllObjectives) {
+    const auto obj = make_test_objective(name, g);
     std::vector<double> one, many;
     {
       tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
@@ -324,9 +322,9 @@ TEST(Evaluate, MatchesTheSingleObjectives) {
   const Eigen::Isometry3d pose = camera_pose_from_yaw(g.center(CellIndex(5, 15, 5)), 0.2);
   const ViewpointEvaluation ev =
       evaluate_viewpoint(m, pose, viewpoint_ray_pattern(p, DepthCamera::D455(5.0, 2), g), p);
-  EXPECT_EQ(ev.csqmi, make("csqmi", g)->score(m, pose));
-  EXPECT_EQ(ev.roi_csqmi, make("roi_csqmi", g)->score(m, pose));
-  EXPECT_EQ(ev.oavi.oavi, make("oavi", g)->score(m, pose));
+  EXPECT_EQ(ev.csqmi, make_test_objective("csqmi", g)->score(m, pose));
+  EXPECT_EQ(ev.roi_csqmi, make_test_objective("roi_csqmi", g)->score(m, pose));
+  EXPECT_EQ(ev.oavi.oavi, make_test_objective("oavi", g)->score(m, pose));
   // The single traversal against the objectives' definitions, ray by ray: the
   // plain reference cast, each cell's o and H, the three-term CSQMI formula on
   // all cells (CSQMI) and on the ROI cells alone (ROI-CSQMI), and beam_oavi.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -139,8 +140,30 @@ TEST_P(BuiltinWorld, RobotStartsAreFreeAndSeeded) {
   EXPECT_THROW(sample_robot_start(w, scene, 50.0, 1, 20), std::runtime_error);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, BuiltinWorld,
-                         ::testing::Values("single_wall", "two_walls", "multiple_obstacles", "cave", "arena"));
+INSTANTIATE_TEST_SUITE_P(All, BuiltinWorld, ::testing::ValuesIn(builtin_world_names()));
+
+TEST(Worlds, SmallRoomsHoldTheSameObstaclesInA16By20By5Room) {
+  for (const char* layout : {"single_wall", "two_walls", "multiple_obstacles"}) {
+    const World whole = load_world(layout), small = load_world(std::string("room_small_") + layout);
+    // The room is the mesh's first box (8 vertices); the obstacles follow, unchanged.
+    ASSERT_EQ(whole.mesh.vertices.size(), small.mesh.vertices.size()) << layout;
+    EXPECT_TRUE(std::equal(whole.mesh.vertices.begin() + 8, whole.mesh.vertices.end(),
+                           small.mesh.vertices.begin() + 8))
+        << layout;
+    Eigen::AlignedBox3f room;
+    for (size_t k = 0; k < 8; ++k) room.extend(small.mesh.vertices[k]);
+    EXPECT_EQ(room.sizes(), Eigen::Vector3f(16, 20, 5)) << layout;
+    EXPECT_FLOAT_EQ(room.min().z(), 0.15f) << layout;  // the same floor as the whole-box room
+    EXPECT_TRUE(room.contains(small.robot_start_box.min().cast<float>()) &&
+                room.contains(small.robot_start_box.max().cast<float>()))
+        << layout;
+    // The map box, the human and the start box are the paper's, as in the whole-box world.
+    EXPECT_EQ(small.box.min(), whole.box.min());
+    EXPECT_EQ(small.box.max(), whole.box.max());
+    EXPECT_EQ(small.human_pose.matrix(), whole.human_pose.matrix());
+    EXPECT_EQ(small.robot_start_box.min(), whole.robot_start_box.min());
+  }
+}
 
 TEST(Worlds, ObstaclesLeaveFlyableGaps) {
   // Every pair of obstacle blocks in the room worlds is at least 2 m apart
