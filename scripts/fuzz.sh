@@ -13,7 +13,7 @@ JOBS=${FUZZ_JOBS:-$(nproc)}
 TARGETS=(ply pcd depth_png observation pose config world obj depth_list groundtruth camera)
 # bag: where rosbag's lz4 and libbz2 are installed (fuzz/CMakeLists.txt builds it then).
 
-cmake -S . -B build-fuzz -DCOEXPLORE_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-16 -DCMAKE_BUILD_TYPE=None \
+cmake -S . -B build-fuzz -DCOEXPLORE_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-16 -DCMAKE_BUILD_TYPE=None -DCMAKE_UNITY_BUILD=ON \
   "-DCMAKE_CXX_FLAGS=-O1 -g1" -DCOEXPLORE_BUILD_TESTS=OFF -DCOEXPLORE_BUILD_BENCH=OFF >/dev/null
 cmake --build build-fuzz -j"$(nproc)"
 [ -x build-fuzz/fuzz/fuzz_bag ] && TARGETS+=(bag)

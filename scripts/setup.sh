@@ -43,7 +43,12 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 BUILD_TYPE=${BUILD_TYPE:-Release}
+# A unity build (CMake's UNITY_BUILD: each target's sources compiled eight to a
+# compiler run, so the headers are parsed once per batch, not once per source)
+# makes a fresh build about twice as fast. COEXPLORE_UNITY_BUILD=OFF compiles
+# each source alone: slower from scratch, faster after an edit.
 # COEXPLORE_PYTHON (AUTO, ON, OFF) is passed on when set; otherwise the build keeps its own.
 cmake -S . -B build -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DCOEXPLORE_ROS="$COEXPLORE_ROS" \
+  -DCMAKE_UNITY_BUILD="${COEXPLORE_UNITY_BUILD:-ON}" \
   ${COEXPLORE_PYTHON:+-DCOEXPLORE_PYTHON=$COEXPLORE_PYTHON} >/dev/null
 cmake --build build -j"$(nproc)"

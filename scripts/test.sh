@@ -24,7 +24,9 @@ ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
 # full: the whole suite under the sanitizers instead of those layers (about
 # 21 minutes on 2 cores instead of 10; docs/RELIABILITY.md). OFF: neither stage.
 [ "$mode" != OFF ] || exit 0
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -g1" -DCOEXPLORE_SANITIZE=ON \
+# Each source of build-asan is compiled alone (no unity build, unlike build/):
+# that also checks that every source of those layers compiles with its own includes.
+cmake -S . -B build-asan -DCMAKE_UNITY_BUILD=OFF -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -g1" -DCOEXPLORE_SANITIZE=ON \
   -DCOEXPLORE_BUILD_BENCH=OFF -DCOEXPLORE_PYTHON=OFF -DCOEXPLORE_ROS=OFF >/dev/null
 if [ "$mode" = FULL ]; then
   # Left out: install and python (no code of ours compiled), and the long

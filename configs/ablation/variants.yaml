@@ -35,6 +35,10 @@ variants:
     study:
       environments: &small_rooms [room_small_single_wall, room_small_two_walls, room_small_multiple_obstacles,
                                   cave]
+  # The two single choices that reproduced the most claims, together.
+  fov_of_area+model_pmin_0.07_pmiss_0.3:
+    human: {fov_fraction_of: area, occupancy: {p_miss: 0.3}}
+    robot: {occupancy: {p_min: 0.07, p_miss: 0.3}}
   # The single choices that reproduced the most claims, each in the small rooms.
   small_rooms+fov_of_area:
     study: {environments: *small_rooms}
