@@ -2,8 +2,9 @@
 // bit for bit, on random scans built to hit the walk's corner cases: rays along
 // axes and cell faces, rays through grid vertices, origins on cell corners and
 // outside the grid, ends exactly on faces, no-return and zero-length rays,
-// returns outside the map and eq. 1 extensions leaving it; on every lane
-// build (AVX-512, AVX2, one lane) this CPU has.
+// returns outside the map and eq. 1 extensions leaving it, and depth-camera
+// frames (dense fans); on every lane build (AVX-512, AVX2, one lane) this CPU
+// has.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,6 +90,53 @@ class ScanMaker {
     return pts;
   }
 
+  // A depth camera's frame in image order: a fan of w x h rays around an
+  // axis (along a grid axis, a face diagonal or a cube diagonal, through grid
+  // vertices, or random), spread over `fov` radians, ending on a few planes
+  // (some on cell faces) or, without one in range, as no-returns; neighbouring
+  // rays end in the same cells and share most of their walks.
+  Points fan(const Eigen::Vector3d& o, int w, int h, double fov, double max_range) {
+    Eigen::Vector3d axis = random_unit();
+    switch (pick(4)) {
+      case 0: axis = Eigen::Vector3d::Zero(); axis[pick(3)] = sgn(); break;
+      case 1: axis = Eigen::Vector3d(sgn(), sgn(), pick(2) ? sgn() : 0.0).normalized(); break;
+      case 2: axis = (corner() - o).normalized(); break;
+      default: break;
+    }
+    if (!axis.allFinite() || axis.norm() < 0.5) axis = Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d side = axis.unitOrthogonal(), up = axis.cross(side);
+    // Planes n . x = c facing the origin: axis-aligned (on a face or not) or tilted.
+    std::vector<std::pair<Eigen::Vector3d, double>> planes;
+    for (int i = 0; i < 3; ++i) {
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      if (pick(3) == 0) {
+        n = random_unit();
+      } else {
+        n[pick(3)] = 1.0;
+      }
+      if (n.dot(axis) < 0.0) n = -n;
+      Eigen::Vector3d at = o + axis * uniform(0.3, 1.3) * max_range;
+      for (int a = 0; a < 3; ++a)
+        if (n[a] == 1.0 && pick(2)) at[a] = face(a, at);
+      planes.emplace_back(n, n.dot(at));
+    }
+    Points pts;
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const double x = fov * (u / double(std::max(1, w - 1)) - 0.5), y = fov * (v / double(std::max(1, h - 1)) - 0.5);
+        const Eigen::Vector3d dir = (axis + std::tan(x) * side + std::tan(y) * up).normalized();
+        double t = std::numeric_limits<double>::infinity();
+        for (const auto& [n, c] : planes) {
+          const double dn = n.dot(dir);
+          if (dn > 1e-9) t = std::min(t, (c - n.dot(o)) / dn);
+        }
+        if (!(t > 0.0 && t <= max_range)) t = 1.01 * max_range + 1e-3;  // no return
+        pts.push_back((o + t * dir).cast<float>());
+      }
+    }
+    return pts;
+  }
+
   int pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
   double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
 
@@ -130,7 +178,7 @@ void expect_same_maps(const OccupancyGrid& a, const OccupancyGrid& b, const std:
 // Many scans from many poses into one pair of maps (so cells reach the clamps
 // and the distances their minima), on grids whose box is and is not aligned
 // with the resolution, in 3D and 2D, with and without eq. 1, on every build.
-void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_per_scan) {
+void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_per_scan, bool fans = false) {
   const bool default_avx2 = simd::set_avx2(true), default_avx512 = simd::set_avx512(true);
   // Every lane build this CPU has: AVX-512, AVX2, one lane.
   for (int build = 0; build < 3; ++build) {
@@ -147,6 +195,8 @@ void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_pe
     ScanMaker make(g, seed);
     Eigen::Vector3d o = make.origin();
     int64_t hits = 0, missed = 0;
+    Points last;
+    ScanOptions last_opt;
     for (int s = 0; s < scans; ++s) {
       if (s % 4 == 0) o = make.origin();  // a few scans from each pose, as a robot revisits
       ScanOptions opt;
@@ -154,7 +204,14 @@ void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_pe
       opt.update_distance = make.pick(3) != 0;
       opt.distance_max = make.uniform(0.3, 3.0) * opt.max_range;
       if (g.is_planar()) o.z() = g.min().z() + 0.5 * g.resolution();
-      Points pts = make.scan(o, points_per_scan, opt.max_range);
+      // Fans: four frames from each pose, the last one the third again (a revisit).
+      const bool again = fans && s % 4 == 3;
+      if (again) opt = last_opt;
+      Points pts = !fans    ? make.scan(o, points_per_scan, opt.max_range)
+                   : again ? last
+                           : make.fan(o, 40 + make.pick(40), 20 + make.pick(30), make.uniform(0.2, 1.6), opt.max_range);
+      last = pts;
+      last_opt = opt;
       if (g.is_planar())
         for (auto& p : pts) p.z() = static_cast<float>(o.z());
       const ScanReport a = integ.integrate(fast, o, pts, opt);
@@ -191,6 +248,14 @@ TEST(ScanIntegratorEquality, UnalignedGrid3D) {
 }
 
 TEST(ScanIntegratorEquality, FineGrid3D) { run_equality(GridGeometry({-2, -2, -1}, {2, 2, 1}, 0.125), 3, 200, 800); }
+
+// Depth-camera frames: dense fans of rays in image order whose neighbours
+// share their walks, around axes, diagonals and directions through grid
+// vertices, from origins on cell corners and faces, with revisits.
+TEST(ScanIntegratorEquality, CameraFrames) {
+  run_equality(GridGeometry({-3, -2, -1}, {3, 2.5, 2}, 0.25), 5, 160, 0, true);
+  run_equality(GridGeometry({-2.9, -2.05, -1.1}, {3.1, 2.3, 1.7}, 0.3), 6, 160, 0, true);
+}
 
 TEST(ScanIntegratorEquality, PlanarGrid) {
   run_equality(GridGeometry::Planar({-3, -3}, {3, 3}, 0.25), 4, 400, 400);
