@@ -46,7 +46,8 @@ struct ScanRays {
   /// (cut just before the border); the end's cell, where fast.
   double* end[3];
   int32_t* last[3];
-  /// A hit's cell, its index, and (kHitAndDistance) the hit point's fraction of the walk.
+  /// A hit's cell, its index (-1 where no hit), and (kHitAndDistance) the
+  /// hit point's fraction of the walk.
   int32_t* hit_cell[3];
   int64_t* hit;
   double* t_hit;

@@ -153,8 +153,7 @@ void ScanIntegrator::Pass::mark_hits(std::span<const Eigen::Vector3f> points) {
     }
     ++report_.rays;
     if (kind == RayKind::kClear) continue;  // no return, or a return outside the map: it only clears
-    const int64_t idx = g_.linear(CellIndex(in_.hit_cell_[0][k], in_.hit_cell_[1][k], in_.hit_cell_[2][k]));
-    in_.hit_[k] = idx;
+    const int64_t idx = in_.hit_[k];  // find_rays' index of the hit cell
     ++report_.hits;
     if (kind == RayKind::kHit && distance_) lower(idx, 0);  // a zero-length ray: its cell is the hit
     if (in_.mark_[idx] != hit_mark) {

@@ -25,8 +25,16 @@ template <class V, class Get>
 // Per lane |v|, for 64-bit integer lanes.
 [[gnu::always_inline]] inline M abs_lanes(M v) { return (v ^ (v >> 63)) - (v >> 63); }
 
-// 32-bit integer lanes, for cell coordinates.
+// 32-bit integer lanes, for cell coordinates, and 8-bit ones, for kinds.
 using I32 = std::conditional_t<kLanes == 1, int32_t, int32_t __attribute__((vector_size(4 * kLanes)))>;
+using I8 = std::conditional_t<kLanes == 1, int8_t, int8_t __attribute__((vector_size(kLanes)))>;
+
+// The sum of the lanes of v.
+[[gnu::always_inline]] inline int64_t horizontal_sum(M v) {
+  int64_t s = 0;
+  for (int k = 0; k < kLanes; ++k) s += walk::get_lane(v, k);
+  return s;
+}
 
 // Lane conversions (truncating, for values that fit).
 template <class To, class From>
@@ -153,16 +161,15 @@ template <bool kDistance>
     store(out.hit_cell[a] + k0, convert<I32>(hc.c[a]));
   }
   store(out.t_hit + k0, t_hit);
+  // The hit cell's index (-1: no hit), and the kinds and walks as bytes.
+  const M hit_idx = hc.c[0] + int64_t(g.dims()[0]) * (hc.c[1] + int64_t(g.dims()[1]) * hc.c[2]);
+  store(out.hit + k0, pick(hit, hit_idx, M{} - 1));
   const M kind = pick(finite, pick(dist, M{} + int64_t(RayKind::kHitAndDistance),
                                    pick(hit, M{} + int64_t(RayKind::kHit), M{} + int64_t(RayKind::kClear))),
                       M{} + int64_t(RayKind::kSkipped));
-  int64_t no_return = 0;
-  for (int k = 0; k < kLanes; ++k) {
-    out.kind[k0 + k] = static_cast<RayKind>(walk::get_lane(kind, k));
-    out.fast[k0 + k] = walk::get_lane(fast, k) != 0;
-    no_return += walk::get_lane(far, k) != 0;
-  }
-  return no_return;
+  store(reinterpret_cast<int8_t*>(out.kind) + k0, convert<I8>(kind));
+  store(reinterpret_cast<int8_t*>(out.fast) + k0, convert<I8>(fast & 1));
+  return -horizontal_sum(far);  // masks are -1 where set
 }
 
 // Rays first .. first + kLanes - 1 as walks in lanes, each before its first

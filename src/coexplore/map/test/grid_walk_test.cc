@@ -151,6 +151,7 @@ TEST(GridWalk, FindRaysFollowsTheIntegratorsRules) {
         }
         ASSERT_EQ(out.kind[k], kind) << where;
         ASSERT_EQ(bool(out.fast[k]), fast) << where;
+        ASSERT_EQ(out.hit[k], kind != RayKind::kClear ? g.linear(hc) : -1) << where;
         if (kind != RayKind::kClear) {
           for (int a = 0; a < 3; ++a) ASSERT_EQ(out.hit_cell[a][k], hc[a]) << where;
         }
@@ -225,11 +226,6 @@ TEST(GridWalk, WalksRecordTheirMissCellsAndLowerDistances) {
       const auto pts = test_points(g, s.origin, s.max_range, 300 + trial, 160);
       Rays rays(pts.size());
       find_rays(g, s, pts, rays.view());
-      for (size_t k = 0; k < pts.size(); ++k) {
-        if (rays.kind[k] == RayKind::kHit || rays.kind[k] == RayKind::kHitAndDistance) {
-          rays.hit[k] = g.linear({rays.hit_cell[0][k], rays.hit_cell[1][k], rays.hit_cell[2][k]});
-        }
-      }
       std::vector<size_t> fast;
       for (size_t k = 0; k < pts.size(); ++k)
         if (rays.kind[k] != RayKind::kSkipped && rays.fast[k]) fast.push_back(k);
