@@ -1,8 +1,10 @@
 # A moving human (the paper's next step, section V): the human walks about
 # 10 m past the obstacle at a slow, stop-and-look pace (5 cm/s: the walk takes
 # about 200 s) with the head facing the way it walks, and sends a view every
-# 30 s; the ROI is the union of the views. Otherwise configs/paper_sim.yaml,
-# so seed for seed the single-view trials are docs/results/paper_sim's.
+# 30 s; the ROI is the union of the views. Otherwise the paper study as it was
+# before its rooms and occupancy floor changed (the whole-box rooms, OctoMap's
+# model), so seed for seed the single-view trials are
+# docs/results/paper_sim_whole_box's.
 preset: paper_sim
 study:
   environments: [single_wall, two_walls, multiple_obstacles, cave]
@@ -32,12 +34,14 @@ robot:
   max_range: 5.0
   downsample: 2
   no_return: max_range
+  occupancy: {p_min: 0.1192, p_miss: 0.4}
 human:
   camera: d455
   max_range: 10.0
   downsample: 4
   fov_fraction: 0.4
   no_return: max_range
+  occupancy: {p_miss: 0.4}
 objective:
   alpha_roi: 0.10
   alpha_pa: 0.15

@@ -2,7 +2,7 @@
 # A few minutes on a 2-core machine.
 preset: paper_sim
 study:
-  environments: [single_wall, two_walls, multiple_obstacles, cave]
+  environments: [room_small_single_wall, room_small_two_walls, room_small_multiple_obstacles, cave]
   objectives: [csqmi, roi_csqmi, oavi]
   seeds: 2
   duration_s: 90

@@ -67,7 +67,7 @@ def render(rows):
     names = [c for c, _, _ in rows[0]["claims"]]
     objectives = sorted({o for r in rows for o in r["fallbacks"]})
     md = ["# Ablation: the paper's claims under the choices it leaves open", "",
-          "Each row is the paper's study (configs/paper_sim.yaml) with one choice changed "
+          "Each row is the paper's study (configs/paper_sim.yaml under the variants file's base_keys) with one choice changed "
           "(configs/ablation/variants.yaml). yes = reproduced, dir = direction reproduced and size not, "
           "no = not reproduced. Sizes and rules as in each study's report.md.", "",
           "| variant | trials | yes | dir | " + " | ".join(f"C{i + 1}" for i in range(len(names))) +
@@ -99,10 +99,10 @@ def write_figure(rows, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    names = [r["name"] for r in rows]
+    names = [r["name"].replace("+", "\n+ ") for r in rows]  # a combined variant: one choice a line
     counts = {k: [[v for _, _, v in r["claims"]].count(k) for r in rows]
               for k in ("reproduced", "direction reproduced, size not", "not reproduced", "not testable")}
-    fig, ax = plt.subplots(figsize=(8, 0.45 * len(rows) + 1.9))
+    fig, ax = plt.subplots(figsize=(8, 0.55 * len(rows) + 1.2))
     left = [0] * len(rows)
     for key, colour in (("reproduced", "#2a9d4b"), ("direction reproduced, size not", "#e9a23b"),
                         ("not reproduced", "#c8443c"), ("not testable", "#999999")):
@@ -113,11 +113,11 @@ def write_figure(rows, path):
             ax.text(left[i] + 0.1, i, f"{r['collisions']} collisions", va="center", fontsize=8)
     ax.invert_yaxis()
     ax.set_xlabel(f"claims of the paper ({len(rows[0]['claims'])})")
-    ax.set_title("Ablation: the paper's claims under each variant")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=4, fontsize=7, frameon=False)
-    fig.tight_layout()
+    ax.set_title("Ablation: the paper's claims under each variant", pad=28)
+    ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=4, fontsize=8, frameon=False)
+    ax.tick_params(axis="y", labelsize=8)
     tmp = path + ".tmp"
-    fig.savefig(tmp, format="png", dpi=110)
+    fig.savefig(tmp, format="png", dpi=110, bbox_inches="tight")
     plt.close(fig)
     os.replace(tmp, path)
 

@@ -5,7 +5,7 @@
 
 Reads STUDY/trials/<env>/<objective>/seed_<n>/summary.json (trials run with a
 walking human, configs/moving_human.yaml) and the single-view trials.csv of
-the same configuration (docs/results/paper_sim/trials.csv), and writes
+the same configuration (docs/results/paper_sim_whole_box/trials.csv), and writes
 STUDY/moving_human.md: per environment and objective, means over the seeds of
 
   - how fast the robot explores each later view's hidden new ROI (the cells it

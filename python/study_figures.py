@@ -63,7 +63,8 @@ def entropy_figures(study, curves):
             ax.grid(alpha=0.3)
         axes[0].legend()
         fig.suptitle(f"{env}: mean and one standard deviation over seeds")
-        save(fig, os.path.join(study, f"fig_entropy_{env}.png"))
+        # No ':' in a file name ("cave:7" -> "cave_7"), as report.md links it (experiments/report.cc).
+        save(fig, os.path.join(study, f"fig_entropy_{env.replace(':', '_')}.png"))
 
 
 def read_series(path):

@@ -7,7 +7,9 @@
 #
 # Defaults: 5 seeds, T = 1 2 4 s (about 13 minutes on 2 cores). Needs a build
 # (bash scripts/main.sh or scripts/test.sh first). Writes OUT/T<T>/ (one study
-# folder each, resumable) and OUT/summary.md.
+# folder each, resumable) and OUT/summary.md. BASE=FILE sweeps another study
+# config (default configs/paper_sim.yaml; the committed docs/results/primitive_duration/
+# was swept on configs/paper_sim_whole_box.yaml).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: sweep_primitive_duration.sh OUT [SEEDS] [T ...]}
@@ -21,8 +23,8 @@ mkdir -p "$out"
 for t in "${durations[@]}"; do
   dir="$out/T$t"
   mkdir -p "$dir"
-  # paper_sim.yaml with the seed count and T replaced (planning is its last section).
-  sed -e "s/^  seeds: .*/  seeds: $seeds/" configs/paper_sim.yaml > "$dir/config.yaml.tmp"
+  # The base config with the seed count and T replaced (planning is its last section).
+  sed -e "s/^  seeds: .*/  seeds: $seeds/" "${BASE:-configs/paper_sim.yaml}" > "$dir/config.yaml.tmp"
   printf '  primitives:\n    duration: %s\n' "$t" >> "$dir/config.yaml.tmp"
   mv "$dir/config.yaml.tmp" "$dir/config.yaml"
   echo "sweep: T = $t s, $seeds seeds -> $dir"

@@ -4,6 +4,13 @@
 # merged, anything else replaced). python/ablation.py writes each variant's
 # config and runs its study; python/ablation_summary.py tabulates them.
 base: ../paper_sim.yaml
+# The table was made on the paper study before it took its defaults from the
+# table (docs/DECISIONS.md, Ablation): the rooms filling the map box and
+# OctoMap's occupancy model. Every variant is laid over that.
+base_keys:
+  study: {environments: [single_wall, two_walls, multiple_obstacles, cave]}
+  robot: {occupancy: {p_min: 0.1192, p_miss: 0.4}}
+  human: {occupancy: {p_miss: 0.4}}
 seeds: 10
 variants:
   baseline: {}

@@ -27,9 +27,11 @@ robot:
   max_range: 5.0
   downsample: 1
   no_return: max_range
+  occupancy: {p_min: 0.1192, p_miss: 0.4}  # OctoMap's model, as recorded
 human:
   camera: {width: 96, height: 56, hfov_deg: 87, vfov_deg: 58}
   max_range: 10.0
   downsample: 1
   fov_fraction: 0.4
   no_return: max_range
+  occupancy: {p_miss: 0.4}

@@ -38,8 +38,9 @@ void register_world_command(CLI::App& app) {
   auto args = std::make_shared<WorldArgs>();
   CLI::App* cmd = app.add_subcommand("world", "write an environment's mesh (PLY) and a top-down picture (PNG)");
   cmd->add_option("--env", args->env,
-                  "built-in environment (single_wall, two_walls, multiple_obstacles, the same as room_small_*, cave, "
-                  "cave:SEED, arena) "
+                  "built-in environment (single_wall, two_walls, multiple_obstacles; room_small_single_wall, "
+                  "room_small_two_walls, room_small_multiple_obstacles: the same obstacles in a 16 x 20 x 5 m room; "
+                  "cave, cave:SEED, arena) "
                   "or a world YAML naming a mesh file")
       ->required();
   cmd->add_option("--out", args->out, "output folder for world.ply and world.png")->required();

@@ -75,7 +75,10 @@ void write_report(const std::filesystem::path& dir, const StudyPlan& plan, const
   md += rules_section(plan.duration_s);
   md += "\n## Per environment\n\nEntropies in bits, mean ± std over seeds.\n\n";
   for (const auto& env : plan.environments) {
-    md += fmt::format("### {}\n\n![entropy](fig_entropy_{}.png)\n\n", env, env);
+    // The figure's file name (python/study_figures.py): "cave:7" -> "cave_7", no ':' in a path.
+    std::string stem = env;
+    std::replace(stem.begin(), stem.end(), ':', '_');
+    md += fmt::format("### {}\n\n![entropy](fig_entropy_{}.png)\n\n", env, stem);
     md += "| objective | trials | ROI H(0) |";
     std::vector<int> secs;
     for (int s : {60, 120, 300, 600})

@@ -8,6 +8,7 @@
 
 #include "coexplore/base/config_file.h"
 #include "coexplore/base/parse_util.h"
+#include "coexplore/engine/config_yaml.h"
 #include "coexplore/experiments/study_runner.h"
 #include "coexplore/planning/planning_yaml.h"
 #include "coexplore/sim/human_path.h"
@@ -77,12 +78,19 @@ void check_walks_inside(const ConfigSection& s, const StudyConfig& c) {
 
 nlohmann::json resolved_json(const StudyConfig& c, const std::string& yaml_text) {
   // The plan, the config document as written (canonical YAML dump) and the
-  // planner as resolved (so a changed default is a different study): two
-  // configs that read the same give the same fingerprint. A world YAML counts
-  // by its content and its mesh's, not by where it lies.
+  // engine's and simulator's settings as resolved (so a changed default is a
+  // different study): two configs that read the same give the same
+  // fingerprint. A world YAML counts by its content and its mesh's, not by
+  // where it lies.
   nlohmann::json j = to_json(c.plan);
   j["config"] = yaml_text;
   j["planner"] = planner_config_to_yaml(c.trial.planner);
+  j["engine"] = explorer_config_yaml(c.trial.explorer_config(World{}));  // sensors, models, objective
+  j["sim"] = {{"robot_extra_downsample", c.trial.robot_sim.extra_downsample},
+              {"robot_noise_stddev", c.trial.robot_sim.noise_stddev},
+              {"human_noise_stddev", c.trial.human_sim.noise_stddev},
+              {"start_clearance", c.trial.start_clearance},
+              {"human_view_interval_s", c.trial.human_view_interval_s}};
   for (const auto& [key, file] : c.world_files) {
     const ConfigFile world(file);
     std::string content = io_detail::read_whole_file(file);
@@ -130,12 +138,23 @@ void resolve_environments(const ConfigSection& study, const std::filesystem::pat
 
 StudyConfig default_study_config() {
   StudyConfig c;
-  c.plan.environments = {"single_wall", "two_walls", "multiple_obstacles", "cave"};
+  // The paper's rooms are room_small_*: its obstacles in a 16 x 20 x 5 m room
+  // inside the 30 x 30 x 10 m map box (DECISIONS.md, Ablation).
+  c.plan.environments = {"room_small_single_wall", "room_small_two_walls", "room_small_multiple_obstacles", "cave"};
   c.plan.objectives = {"csqmi", "roi_csqmi", "oavi"};
   c.plan.seeds = 30;
   c.plan.duration_s = 600.0;
   c.trial.duration_s = c.plan.duration_s;
   c.trial.robot_sim.extra_downsample = 4;  // as configs/paper_sim.yaml: see study/test/trial_test.cc
+  // The occupancy floor of the paper's curves: a fully seen free cell at
+  // p_min = 0.07 keeps H = 0.37 bits, where the paper's hardware ROI curves end
+  // (0.35-0.42 of their start; OctoMap's 0.1192 leaves 0.52); with p_miss 0.3
+  // a free cell gets there in 4 misses (OctoMap's model: 5 to its floor).
+  // The library's own default stays OctoMap's model (DECISIONS.md, Ablation).
+  c.trial.robot.model.p_min = 0.07;
+  c.trial.robot.model.p_miss = 0.3;
+  c.trial.human = human_defaults_for(c.trial.robot, c.trial.human);  // the robot's clamping bounds
+  c.trial.human.model.p_miss = 0.3;
   c.resolved = resolved_json(c, "");
   return c;
 }

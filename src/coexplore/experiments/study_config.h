@@ -4,7 +4,7 @@
 //
 //   preset: paper_sim            # or paper_hw: the Table I base settings
 //   study:
-//     environments: [single_wall, two_walls, multiple_obstacles, cave]
+//     environments: [room_small_single_wall, room_small_two_walls, room_small_multiple_obstacles, cave]
 //                                # or world YAMLs (sim/world.h), relative to this file
 //     objectives: [csqmi, roi_csqmi, oavi]
 //     seeds: 30                  # seeds first_seed .. first_seed + seeds - 1

@@ -12,7 +12,17 @@
 #include "coexplore/io/point_cloud.h"
 
 namespace coexplore {
-using namespace io_detail;
+// Using-declarations, not a directive: in a unity build the sources that follow share this scope.
+using io_detail::parse_whole_file;
+using io_detail::check_count_fits;
+using io_detail::printable;
+using io_detail::Scalar;
+using io_detail::decode_scalar;
+using io_detail::next_line;
+using io_detail::split_words;
+using io_detail::TokenReader;
+using io_detail::lower;
+using io_detail::write_xyz_body;
 
 namespace {
 

@@ -175,8 +175,9 @@ void bind_sim(py::module_& m) {
       .def("__repr__", [](const PyWorld& w) { return fmt::format("World('{}')", w.world.name); });
 
   m.def("load_world", &load_py_world, py::arg("name_or_yaml"),
-        "A built-in world (single_wall, two_walls, multiple_obstacles, the same as room_small_*, cave, cave:SEED, "
-        "arena) or a world YAML "
+        "A built-in world (single_wall, two_walls, multiple_obstacles; room_small_single_wall, "
+        "room_small_two_walls, room_small_multiple_obstacles: the same obstacles in a 16 x 20 x 5 m room; cave, "
+        "cave:SEED, arena) or a world YAML "
         "file; ValueError for an unknown name.");
 
   bind_trial_config(m);

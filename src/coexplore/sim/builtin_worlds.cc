@@ -89,7 +89,7 @@ World multiple_obstacles(RoomSize size) {
   World w = base_sim_world("multiple_obstacles", size,
                            "seven 1.4 x 1.4 m pillars (3-5 m tall) in three staggered rows 3.6-10.8 m ahead, "
                            "2.2 m gaps");
-  const double side = 1.4;
+  const double side = 1.4;  // the 5 m pillars reach a small room's ceiling (5 m): no flying over them
   struct Pillar { double x, y, h; };
   const Pillar pillars[] = {{-1.8, -5.4, 4.0}, {1.8, -5.4, 3.0},                     // row 1
                             {-3.6, -1.8, 5.0}, {0.0, -1.8, 4.0}, {3.6, -1.8, 3.0},  // row 2

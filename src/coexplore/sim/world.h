@@ -39,8 +39,10 @@ struct World {
 /// The built-in environment names, in a fixed order.
 const std::vector<std::string>& builtin_world_names();
 
-/// A built-in world by name: single_wall, two_walls, multiple_obstacles, cave,
-/// arena; "cave:SEED" generates the cave with another seed. Throws
+/// A built-in world by name: single_wall, two_walls, multiple_obstacles (rooms
+/// filling the map box), room_small_single_wall, room_small_two_walls,
+/// room_small_multiple_obstacles (the same obstacles in a 16 x 20 x 5 m room),
+/// cave, arena; "cave:SEED" generates the cave with another seed. Throws
 /// std::invalid_argument for an unknown name.
 World make_builtin_world(const std::string& name);
 

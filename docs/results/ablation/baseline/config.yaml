@@ -20,12 +20,17 @@ robot:
   max_range: 5.0
   downsample: 2
   no_return: max_range
+  occupancy:
+    p_min: 0.1192
+    p_miss: 0.4
 human:
   camera: d455
   max_range: 10.0
   downsample: 4
   fov_fraction: 0.4
   no_return: max_range
+  occupancy:
+    p_miss: 0.4
 objective:
   alpha_roi: 0.1
   alpha_pa: 0.15

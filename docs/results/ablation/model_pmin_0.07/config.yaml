@@ -22,12 +22,15 @@ robot:
   no_return: max_range
   occupancy:
     p_min: 0.07
+    p_miss: 0.4
 human:
   camera: d455
   max_range: 10.0
   downsample: 4
   fov_fraction: 0.4
   no_return: max_range
+  occupancy:
+    p_miss: 0.4
 objective:
   alpha_roi: 0.1
   alpha_pa: 0.15

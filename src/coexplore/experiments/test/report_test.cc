@@ -238,6 +238,7 @@ TEST(Report, PrintsClaimFiveAsMoreReductionAndAsLowerFinalEntropy) {
 }
 
 TEST(ClaimRules, CommittedSimulationStudyKeepsItsVerdicts) { expect_committed_claims("paper_sim"); }
+TEST(ClaimRules, CommittedWholeBoxStudyKeepsItsVerdicts) { expect_committed_claims("paper_sim_whole_box"); }
 TEST(ClaimRules, CommittedHardwareSettingStudyKeepsItsVerdicts) { expect_committed_claims("paper_hw"); }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "coexplore/experiments/study_config.h"
+#include "coexplore/experiments/study_plan.h"
+#include "coexplore/map/occupancy_model.h"
 
 namespace coexplore {
 namespace {
@@ -29,6 +31,23 @@ TEST(StudyConfigTest, ShippedConfigsLoad) {
   EXPECT_DOUBLE_EQ(hw.trial.robot.camera.max_range(), 2.0);
   EXPECT_DOUBLE_EQ(hw.trial.human.fov_fraction, 0.3);
   EXPECT_EQ(hw.trial.planner.primitives.yaw_rates.size() * hw.trial.planner.primitives.vertical_speeds.size(), 15u);
+  // configs/paper_sim.yaml is the study `coexplore study` runs without a config:
+  // the same trials, sensors, models and planner as default_study_config().
+  const StudyConfig builtin = default_study_config();
+  for (const char* key : {"engine", "planner", "sim"}) EXPECT_EQ(sim.resolved[key], builtin.resolved[key]) << key;
+  EXPECT_EQ(to_json(sim.plan), to_json(builtin.plan));
+  // The whole-box study keeps OctoMap's model and the rooms filling the map box.
+  const StudyConfig whole_box = load_study_config(root / "configs/paper_sim_whole_box.yaml");
+  EXPECT_EQ(whole_box.trial.robot.model.p_min, OccupancyModel().p_min);
+  EXPECT_EQ(whole_box.trial.robot.model.p_miss, OccupancyModel().p_miss);
+  EXPECT_EQ(whole_box.trial.human.model.p_miss, OccupancyModel().p_miss);
+  EXPECT_EQ(whole_box.plan.environments, (std::vector<std::string>{"single_wall", "two_walls", "multiple_obstacles", "cave"}));
+  // The fingerprint holds the resolved models, so a study folder of one does not resume as the other.
+  ASSERT_TRUE(sim.resolved.contains("engine"));
+  EXPECT_NE(sim.resolved["engine"], whole_box.resolved["engine"]);
+  EXPECT_EQ(sim.trial.robot.model.p_min, 0.07);
+  EXPECT_EQ(sim.trial.human.model.p_min, 0.07);  // the robot's clamping bounds
+  EXPECT_EQ(sim.trial.human.model.p_miss, 0.3);
   const StudyConfig quick = load_study_config(root / "configs/quick.yaml");
   EXPECT_EQ(quick.plan.environments.size(), 4u);
   EXPECT_EQ(quick.plan.objectives.size(), 3u);

@@ -1,5 +1,6 @@
-# The engine's config for coexplore_sim_node's paper worlds (single_wall,
-# two_walls, multiple_obstacles, cave: a 30 x 30 x 10 m box): the file
+# The engine's config for coexplore_sim_node's built-in worlds (single_wall,
+# two_walls, multiple_obstacles, their room_small_* versions, cave: a
+# 30 x 30 x 10 m box): the file
 # `coexplore map` and `coexplore_node ~config` take. Every sensor key is
 # written out, so that a study config with the same sections (and
 # trial.robot_extra_downsample: 1) runs the same trial through `coexplore trial`.

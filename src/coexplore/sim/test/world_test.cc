@@ -150,6 +150,7 @@ TEST(Worlds, SmallRoomsHoldTheSameObstaclesInA16By20By5Room) {
     EXPECT_TRUE(std::equal(whole.mesh.vertices.begin() + 8, whole.mesh.vertices.end(),
                            small.mesh.vertices.begin() + 8))
         << layout;
+    EXPECT_EQ(whole.mesh.triangles, small.mesh.triangles) << layout;  // the same faces, room first
     Eigen::AlignedBox3f room;
     for (size_t k = 0; k < 8; ++k) room.extend(small.mesh.vertices[k]);
     EXPECT_EQ(room.sizes(), Eigen::Vector3f(16, 20, 5)) << layout;
@@ -162,6 +163,7 @@ TEST(Worlds, SmallRoomsHoldTheSameObstaclesInA16By20By5Room) {
     EXPECT_EQ(small.box.max(), whole.box.max());
     EXPECT_EQ(small.human_pose.matrix(), whole.human_pose.matrix());
     EXPECT_EQ(small.robot_start_box.min(), whole.robot_start_box.min());
+    EXPECT_EQ(small.robot_start_box.max(), whole.robot_start_box.max());
   }
 }
 
