@@ -107,8 +107,9 @@ if(COEXPLORE_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/test_moving_human_report.py)
   add_test(NAME python_ablation_summary
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/test_ablation_summary.py)
+  add_test(NAME python_study_figures COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/test_study_figures.py)
   set_tests_properties(python_hardware_comparison python_sweep_summary python_moving_human_report
-                       python_ablation_summary PROPERTIES LABELS python)
+                       python_ablation_summary python_study_figures PROPERTIES LABELS python)
   # The installed package from outside: install into a scratch prefix, then
   # configure, build and run examples/consumer against it alone.
   add_test(NAME install_consumer

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -56,6 +57,7 @@ inline CommittedStudy read_committed_study(const std::filesystem::path& dir) {
     s.groups.push_back(std::move(g));
   }
   std::ifstream curves(dir / "curves.csv");
+  if (!curves) throw std::runtime_error((dir / "curves.csv").string() + ": cannot be read");
   std::string line;
   std::getline(curves, line);  // header: env,objective,t,roi_mean,roi_std,map_mean,map_std
   while (std::getline(curves, line)) {

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -240,6 +242,28 @@ TEST(Report, PrintsClaimFiveAsMoreReductionAndAsLowerFinalEntropy) {
 TEST(ClaimRules, CommittedSimulationStudyKeepsItsVerdicts) { expect_committed_claims("paper_sim"); }
 TEST(ClaimRules, CommittedWholeBoxStudyKeepsItsVerdicts) { expect_committed_claims("paper_sim_whole_box"); }
 TEST(ClaimRules, CommittedHardwareSettingStudyKeepsItsVerdicts) { expect_committed_claims("paper_hw"); }
+TEST(ClaimRules, CommittedUnseenRoomsStudyKeepsItsVerdicts) { expect_committed_claims("unseen_rooms"); }
+
+// Each environment's figure is linked by a file name without ':' (python/study_figures.py
+// writes "cave:7" as fig_entropy_cave_7.png), and the committed study holds each one.
+TEST(Report, LinksEachEnvironmentsFigureByAFileNameWithoutAColon) {
+  const fs::path dir = fs::path(COEXPLORE_SOURCE_DIR) / "docs/results/unseen_rooms";
+  const testing::CommittedStudy s = testing::read_committed_study(dir);
+  ASSERT_NE(std::find(s.plan.environments.begin(), s.plan.environments.end(), "cave:7"), s.plan.environments.end());
+  const testing::TempDir out;
+  write_report(out.path(), s.plan, s.groups, check_claims(s.groups, s.plan.duration_s), s.trials, "");
+  const std::string report = testing::read_text(out / "report.md");
+  int links = 0;
+  for (size_t at = report.find("![entropy]("); at != std::string::npos; at = report.find("![entropy](", at + 1)) {
+    const size_t begin = at + 11, end = report.find(')', begin);
+    const std::string name = report.substr(begin, end - begin);
+    EXPECT_EQ(name.find(':'), std::string::npos) << name;
+    EXPECT_TRUE(fs::is_regular_file(dir / name)) << name;
+    ++links;
+  }
+  EXPECT_EQ(links, int(s.plan.environments.size()));
+  EXPECT_NE(report.find("![entropy](fig_entropy_cave_7.png)"), std::string::npos);
+}
 
 }  // namespace
 }  // namespace coexplore
