@@ -3,7 +3,7 @@
 region of interest, then the robot plans 30 times, flying each plan and fusing
 its depth frames, and the script plots the ROI and the map entropy.
 
-    /usr/bin/python3 examples/python/explore.py [--world single_wall]
+    /usr/bin/python3 examples/python/explore.py [--world room_small_single_wall]
         [--objective oavi] [--steps 30] [--out explore.png]
 
 Needs the coexplore module on the path (installed, or PYTHONPATH pointing at
@@ -93,7 +93,7 @@ def plot(world, ex, records, out):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--world", default="single_wall")
+    p.add_argument("--world", default="room_small_single_wall")
     p.add_argument("--objective", default="oavi", choices=["csqmi", "roi_csqmi", "oavi"])
     p.add_argument("--steps", type=int, default=30)
     p.add_argument("--out", default="explore.png")
