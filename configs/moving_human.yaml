@@ -1,10 +1,9 @@
 # A moving human (the paper's next step, section V): the human walks about
 # 10 m past the obstacle at a slow, stop-and-look pace (5 cm/s: the walk takes
 # about 200 s) with the head facing the way it walks, and sends a view every
-# 30 s; the ROI is the union of the views. Otherwise the paper study as it was
-# before its rooms and occupancy floor changed (the whole-box rooms, OctoMap's
-# model), so seed for seed the single-view trials are
-# docs/results/paper_sim_whole_box's.
+# 30 s; the ROI is the union of the views. Otherwise
+# configs/paper_sim_whole_box.yaml (rooms filling the map box, OctoMap's model),
+# so seed for seed the single-view trials are docs/results/paper_sim_whole_box's.
 preset: paper_sim
 study:
   environments: [single_wall, two_walls, multiple_obstacles, cave]

@@ -1,7 +1,8 @@
-# The paper study as it was before it took its defaults from the ablation
-# (docs/DECISIONS.md, Ablation): rooms filling the whole 30 x 30 x 10 m map box
-# and OctoMap's occupancy model. It reproduces docs/results/paper_sim_whole_box/
-# (and the single-view trials configs/moving_human.yaml is compared with).
+# The paper study with rooms filling the whole 30 x 30 x 10 m map box and
+# OctoMap's occupancy model: the ablation's base (docs/DECISIONS.md, Ablation;
+# configs/paper_sim.yaml has the small rooms and a lower occupancy floor).
+# It reproduces docs/results/paper_sim_whole_box/ (and the single-view trials
+# configs/moving_human.yaml is compared with).
 preset: paper_sim
 study:
   environments: [single_wall, two_walls, multiple_obstacles, cave]

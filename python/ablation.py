@@ -3,8 +3,8 @@
 
   ablation.py VARIANTS OUT [--seeds N] [--only NAME ...] [--cli PATH] [--jobs N]
 
-For each variant: lays its keys over the base config and its base_keys (maps
-merged, anything else replaced), sets the seed count, writes OUT/<variant>/config.yaml and runs
+For each variant: lays its keys over the base config (maps merged, anything
+else replaced), sets the seed count, writes OUT/<variant>/config.yaml and runs
 `coexplore study` into OUT/<variant>/study (resumable: a finished trial is not
 run again). Then writes the table (python/ablation_summary.py). Commands run
 from an argument vector, never through a shell.
@@ -56,12 +56,6 @@ def load_variants(path, seeds=None):
     base_path = os.path.join(os.path.dirname(os.path.abspath(path)), spec["base"])
     with open(base_path) as f:
         base = yaml.safe_load(f)
-    # base_keys: laid over the base for every variant, so that the table keeps
-    # the study it was made on when the base config's defaults move on.
-    base_keys = spec.get("base_keys") or {}
-    if not isinstance(base_keys, dict):
-        raise ValueError(f"{path}: base_keys: expected a map of config keys")
-    base = overlay(base, rooted_worlds(base_keys, os.path.dirname(os.path.abspath(path))))
     n = seeds if seeds is not None else spec.get("seeds")
     if n is not None and (not isinstance(n, int) or isinstance(n, bool) or n < 1):
         raise ValueError(f"{path}: seeds: expected a whole number >= 1, got {n!r}")

@@ -67,7 +67,7 @@ def render(rows):
     names = [c for c, _, _ in rows[0]["claims"]]
     objectives = sorted({o for r in rows for o in r["fallbacks"]})
     md = ["# Ablation: the paper's claims under the choices it leaves open", "",
-          "Each row is the paper's study (configs/paper_sim.yaml under the variants file's base_keys) with one choice changed "
+          "Each row is the paper's study with rooms filling the map box (configs/paper_sim_whole_box.yaml) with one choice changed "
           "(configs/ablation/variants.yaml). yes = reproduced, dir = direction reproduced and size not, "
           "no = not reproduced. Sizes and rules as in each study's report.md.", "",
           "| variant | trials | yes | dir | " + " | ".join(f"C{i + 1}" for i in range(len(names))) +

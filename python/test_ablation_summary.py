@@ -75,23 +75,6 @@ class OverlayTest(unittest.TestCase):
                          {"environments": ["/x/w/a.yaml", "single_wall"], "seeds": 2})
         self.assertEqual(keys["study"]["environments"][0], "w/a.yaml", "the keys are not modified")
 
-    def test_base_keys_are_laid_over_the_base_for_every_variant(self):
-        with tempfile.TemporaryDirectory() as d:
-            with open(os.path.join(d, "base.yaml"), "w") as f:
-                f.write("study: {seeds: 30, environments: [room_small_single_wall]}\nhuman: {fov: 1, p: 2}\n")
-            with open(os.path.join(d, "variants.yaml"), "w") as f:
-                f.write("base: base.yaml\nbase_keys: {study: {environments: [single_wall, w/b.yaml]}, human: {p: 3}}\n"
-                        "variants:\n  baseline: {}\n  other: {human: {fov: 5}}\n")
-            v = dict(ablation.load_variants(os.path.join(d, "variants.yaml")))
-            self.assertEqual(v["baseline"], {"study": {"seeds": 30, "environments": ["single_wall",
-                                                                                     os.path.join(d, "w", "b.yaml")]},
-                                             "human": {"fov": 1, "p": 3}})
-            self.assertEqual(v["other"]["human"], {"fov": 5, "p": 3})
-            with open(os.path.join(d, "variants.yaml"), "w") as f:
-                f.write("base: base.yaml\nbase_keys: [a]\nvariants: {baseline: {}}\n")
-            with self.assertRaisesRegex(ValueError, "variants.yaml: base_keys: expected a map"):
-                ablation.load_variants(os.path.join(d, "variants.yaml"))
-
     def test_the_small_rooms_variant_uses_the_built_in_small_rooms(self):
         path = os.path.join(HERE, "..", "configs", "ablation", "variants.yaml")
         envs = dict(ablation.load_variants(path))["small_rooms"]["study"]["environments"]

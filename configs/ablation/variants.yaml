@@ -1,16 +1,11 @@
 # The ablation of issue 16: the choices the paper leaves open that can move
-# claims 1 and 5, each a variant of the paper study (configs/paper_sim.yaml)
-# with fewer seeds. A variant is a set of keys laid over that config (maps are
-# merged, anything else replaced). python/ablation.py writes each variant's
-# config and runs its study; python/ablation_summary.py tabulates them.
-base: ../paper_sim.yaml
-# The table was made on the paper study before it took its defaults from the
-# table (docs/DECISIONS.md, Ablation): the rooms filling the map box and
-# OctoMap's occupancy model. Every variant is laid over that.
-base_keys:
-  study: {environments: [single_wall, two_walls, multiple_obstacles, cave]}
-  robot: {occupancy: {p_min: 0.1192, p_miss: 0.4}}
-  human: {occupancy: {p_miss: 0.4}}
+# claims 1 and 5, each a variant of the paper study with fewer seeds. A variant
+# is a set of keys laid over the base config (maps are merged, anything else
+# replaced). The base is the study with rooms filling the map box and
+# OctoMap's occupancy model; configs/paper_sim.yaml takes its defaults from
+# this table (docs/DECISIONS.md, Ablation). python/ablation.py writes each
+# variant's config and runs its study; python/ablation_summary.py tabulates them.
+base: ../paper_sim_whole_box.yaml
 seeds: 10
 variants:
   baseline: {}

@@ -18,8 +18,8 @@
 namespace coexplore {
 namespace {
 
-using test::kAllObjectives;
-using test::make_test_objective;
+using testing::kAllObjectives;
+using testing::make_test_objective;
 
 GridGeometry small_geometry() { return GridGeometry({0, 0, 0}, {9, 9, 3}, 0.3); }
 

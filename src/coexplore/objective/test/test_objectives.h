@@ -7,7 +7,7 @@
 #include "coexplore/objective/objective.h"
 #include "coexplore/sensor/depth_camera.h"
 
-namespace coexplore::test {
+namespace coexplore::testing {
 
 inline constexpr const char* kAllObjectives[] = {"csqmi", "roi_csqmi", "oavi"};
 
@@ -17,4 +17,4 @@ inline std::unique_ptr<Objective> make_test_objective(std::string_view name, con
   return make_objective(name, p, DepthCamera::D455(5.0, 2), g);
 }
 
-}  // namespace coexplore::test
+}  // namespace coexplore::testing
