@@ -85,7 +85,7 @@ std::optional<ReplayState> recorded_robot_state(const PoseStream& poses, const s
 /// A recorded frame with its pose.
 struct ReplayFrame {
   StampedPose pose;  ///< world-from-camera at the frame's stamp (pose.t)
-  int line = 0;      ///< where its source lists it (depth.txt's line, the topic's message), for messages
+  int64_t line = 0;  ///< where its source lists it (depth.txt's line, the topic's message), for messages
   size_t key = 0;    ///< the source's own index of the frame
 };
 

@@ -76,6 +76,20 @@ void check_walks_inside(const ConfigSection& s, const StudyConfig& c) {
   }
 }
 
+// The `trial` section's keys, each with the TrialConfig field it sets: the
+// one list the parser reads and the fingerprint records, so neither can miss
+// a key the other has. `t` is a TrialConfig, const or not.
+template <class Trial, class Visit>
+void for_each_trial_key(Trial& t, Visit&& visit) {
+  visit("resolution", t.resolution);
+  visit("start_clearance", t.start_clearance);
+  visit("robot_extra_downsample", t.robot_sim.extra_downsample);
+  visit("robot_noise_stddev", t.robot_sim.noise_stddev);
+  visit("human_noise_stddev", t.human_sim.noise_stddev);
+  visit("always_update_distance", t.always_update_distance);
+  visit("human_view_interval_s", t.human_view_interval_s);
+}
+
 nlohmann::json resolved_json(const StudyConfig& c, const std::string& yaml_text) {
   // The plan, the config document as written (canonical YAML dump) and the
   // engine's and simulator's settings as resolved (so a changed default is a
@@ -86,11 +100,7 @@ nlohmann::json resolved_json(const StudyConfig& c, const std::string& yaml_text)
   j["config"] = yaml_text;
   j["planner"] = planner_config_to_yaml(c.trial.planner);
   j["engine"] = explorer_config_yaml(c.trial.explorer_config(World{}));  // sensors, models, objective
-  j["sim"] = {{"robot_extra_downsample", c.trial.robot_sim.extra_downsample},
-              {"robot_noise_stddev", c.trial.robot_sim.noise_stddev},
-              {"human_noise_stddev", c.trial.human_sim.noise_stddev},
-              {"start_clearance", c.trial.start_clearance},
-              {"human_view_interval_s", c.trial.human_view_interval_s}};
+  for_each_trial_key(c.trial, [&](const char* key, const auto& value) { j["trial"][key] = value; });
   for (const auto& [key, file] : c.world_files) {
     const ConfigFile world(file);
     std::string content = io_detail::read_whole_file(file);
@@ -186,15 +196,10 @@ StudyConfig load_study_config(const std::filesystem::path& path) {
   c.trial.duration_s = c.plan.duration_s;
 
   const ConfigSection trial = file.section("trial");
-  trial.check_keys({"resolution", "start_clearance", "robot_extra_downsample", "robot_noise_stddev",
-                    "human_noise_stddev", "always_update_distance", "human_view_interval_s"});
-  c.trial.resolution = trial.get("resolution", c.trial.resolution);
-  c.trial.start_clearance = trial.get("start_clearance", c.trial.start_clearance);
-  c.trial.always_update_distance = trial.get("always_update_distance", c.trial.always_update_distance);
-  c.trial.robot_sim.extra_downsample = trial.get("robot_extra_downsample", c.trial.robot_sim.extra_downsample);
-  c.trial.robot_sim.noise_stddev = trial.get("robot_noise_stddev", c.trial.robot_sim.noise_stddev);
-  c.trial.human_sim.noise_stddev = trial.get("human_noise_stddev", c.trial.human_sim.noise_stddev);
-  c.trial.human_view_interval_s = trial.get("human_view_interval_s", c.trial.human_view_interval_s);
+  std::vector<std::string_view> trial_keys;
+  for_each_trial_key(c.trial, [&](const char* key, auto&) { trial_keys.emplace_back(key); });
+  trial.check_keys(trial_keys);
+  for_each_trial_key(c.trial, [&](const char* key, auto& value) { value = trial.get(key, value); });
   c.trial.human_walks = parse_human_path_section(file.section("human_path"), c.plan.environments);
   check_walks_inside(file.section("human_path"), c);
 

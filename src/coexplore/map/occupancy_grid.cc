@@ -1,6 +1,19 @@
 #include "coexplore/map/occupancy_grid.h"
 
+#include <fmt/format.h>
+
+#include "coexplore/base/allocation.h"
+
 namespace coexplore {
+namespace {
+
+// What an allocation of one value per cell holds, for its out-of-memory error.
+std::string cells_of(const char* what, const GridGeometry& g) {
+  return fmt::format("the map's {} ({} x {} x {} cells of {} m)", what, g.dims().x(), g.dims().y(), g.dims().z(),
+                     g.resolution());
+}
+
+}  // namespace
 
 OccupancyGrid::OccupancyGrid(const GridGeometry& geometry, const OccupancyModel& model)
     : geom_(geometry),
@@ -9,9 +22,10 @@ OccupancyGrid::OccupancyGrid(const GridGeometry& geometry, const OccupancyModel&
       l_max_(model.l_max()),
       certain_free_(model.certain_free_log_odds()),
       certain_occupied_(model.certain_occupied_log_odds()),
-      log_odds_(geometry.num_cells(), 0.0f),
-      flags_(geometry.num_cells(), 0),
-      distance_(geometry.num_cells(), std::numeric_limits<float>::infinity()),
+      log_odds_(filled_vector(geometry.num_cells(), 0.0f, cells_of("log-odds", geometry))),
+      flags_(filled_vector(geometry.num_cells(), uint8_t{0}, cells_of("flags", geometry))),
+      distance_(filled_vector(geometry.num_cells(), std::numeric_limits<float>::infinity(),
+                              cells_of("distances", geometry))),
       map_entropy_(static_cast<double>(geometry.num_cells())) {}
 
 void OccupancyGrid::set_log_odds(int64_t i, float l) {

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "coexplore/base/allocation.h"
 #include "coexplore/map/grid_walk.h"
 #include "coexplore/map/voxel_traversal.h"
 
@@ -38,14 +39,15 @@ void ScanOptions::validate() const {
 
 ScanIntegrator::ScanIntegrator(const GridGeometry& geometry)
     // Three bytes past the last cell: the lanes gather four bytes a cell (grid_walk.cc).
-    : mark_(geometry.num_cells() + 3, 0),
+    : mark_(filled_vector(static_cast<size_t>(geometry.num_cells()) + 3, uint8_t{0}, "the scan integrator's cell marks")),
       dims_(geometry.dims()),
-      fresh_(kMaxWalks * max_grid_walk_cells(geometry)) {
+      fresh_(filled_vector(kMaxWalks * max_grid_walk_cells(geometry), int64_t{0},
+                           "the scan integrator's walk buffers")) {
   // res * |offset| for every integer offset inside the grid, indexed by the
   // squared offset: the same double sqrt as computing it per cell.
   const Eigen::Vector3d n = geometry.dims().cast<double>();
   const auto max_d2 = static_cast<size_t>(n.squaredNorm());
-  dist_table_.resize(max_d2 + 1);
+  dist_table_ = filled_vector(max_d2 + 1, 0.0f, "eq. 1's distance table (one entry per squared cell offset)");
   for (size_t k = 0; k <= max_d2; ++k) {
     dist_table_[k] = static_cast<float>(geometry.resolution() * std::sqrt(static_cast<double>(k)));
   }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "coexplore/base/allocation.h"
 #include "coexplore/python/bindings.h"
 
 namespace coexplore::python {
@@ -176,7 +177,7 @@ DepthImage to_depth(py::handle obj, const PyCamera& camera, const char* what) {
         fmt::format("{}: expected shape ({}, {}) (height, width of the camera), got {}", what, k.height, k.width,
                     shape_text(a)));
   }
-  DepthImage image{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
+  DepthImage image{k.width, k.height, filled_vector(static_cast<size_t>(k.width) * k.height, 0.0f, what)};
   if (holds<uint16_t>(a)) {
     // As the depth-PNG reader converts: float(units * scale).
     const auto u = c_array<uint16_t>(a, what);
@@ -264,6 +265,23 @@ std::string to_path(py::handle obj) {
     throw std::invalid_argument(fmt::format("path '{}' holds a NUL byte at {}", path.substr(0, nul), nul));
   }
   return path;
+}
+
+uint64_t to_seed(py::handle obj, const char* what) {
+  const std::string shown = py::repr(obj).cast<std::string>();
+  // bool is an int to Python, but True as a seed is a slip.
+  if (PyBool_Check(obj.ptr()) || !PyIndex_Check(obj.ptr())) {
+    throw std::invalid_argument(fmt::format("{}: expected an int >= 0, got {} ({})", what, shown.substr(0, 80),
+                                            py::type::of(obj).attr("__name__").cast<std::string>()));
+  }
+  const auto index = py::reinterpret_steal<py::object>(PyNumber_Index(obj.ptr()));
+  if (!index) throw py::error_already_set();
+  const unsigned long long v = PyLong_AsUnsignedLongLong(index.ptr());
+  if (v == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+    PyErr_Clear();  // negative or too large
+    throw std::invalid_argument(fmt::format("{}: expected an int in [0, 2^64), got {}", what, shown.substr(0, 80)));
+  }
+  return v;
 }
 
 }  // namespace coexplore::python

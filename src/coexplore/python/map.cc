@@ -9,6 +9,7 @@
 
 #include <stdexcept>
 
+#include "coexplore/base/allocation.h"
 #include "coexplore/objective/objective.h"
 #include "coexplore/python/bindings.h"
 
@@ -20,7 +21,7 @@ MapData::MapData(const Explorer& explorer, std::mutex& mutex)
       config_(explorer.config()),
       keeps_distance_(config_.always_update_distance || explorer.objective().reads_distance()),
       mutex_(&mutex),
-      roi_(static_cast<size_t>(explorer.map().num_cells()), 0) {}
+      roi_(filled_vector(static_cast<size_t>(explorer.map().num_cells()), uint8_t{0}, "Map.roi's copy of the flags")) {}
 
 MapData::MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config, const std::string& objective,
                  nlohmann::json stats)
@@ -32,7 +33,7 @@ MapData::MapData(std::unique_ptr<OccupancyGrid> grid, ExplorerConfig config, con
                           ->reads_distance()),
       own_mutex_(std::make_unique<std::mutex>()),
       mutex_(own_mutex_.get()),
-      roi_(static_cast<size_t>(grid_->num_cells()), 0),
+      roi_(filled_vector(static_cast<size_t>(grid_->num_cells()), uint8_t{0}, "Map.roi's copy of the flags")),
       final_stats_(std::move(stats)) {
   copy_roi();
 }
@@ -132,7 +133,7 @@ void bind_map(py::module_& m) {
           "state",
           [](const MapData& d) {
             const std::vector<uint8_t> codes = d.locked([&] {
-              std::vector<uint8_t> c(static_cast<size_t>(d.grid().num_cells()));
+              std::vector<uint8_t> c = filled_vector(static_cast<size_t>(d.grid().num_cells()), uint8_t{0}, "Map.state()");
               for (int64_t i = 0; i < d.grid().num_cells(); ++i) c[i] = static_cast<uint8_t>(d.grid().state(i));
               return c;
             });

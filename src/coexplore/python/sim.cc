@@ -41,8 +41,9 @@ struct TrialResult {
   std::shared_ptr<MapData> map;
 };
 
-TrialResult simulate_py_trial(py::object env, const std::string& objective, uint64_t seed, std::optional<double> duration,
-                         py::object config) {
+TrialResult simulate_py_trial(py::object env, const std::string& objective, py::object seed_obj,
+                              std::optional<double> duration, py::object config) {
+  const uint64_t seed = to_seed(seed_obj, "seed");
   TrialConfig tc = config.is_none() ? default_study_config().trial
                    : py::isinstance<TrialConfig>(config) ? config.cast<TrialConfig>()
                                                           : load_study_config(to_path(config)).trial;
@@ -96,7 +97,8 @@ void bind_trial_config(py::module_& m) {
            py::arg("world"), "The engine's Config of a trial in `world` (its box, and its resolution unless set).")
       .def(
           "robot_start",
-          [](const TrialConfig& c, const PyWorld& w, uint64_t seed) {
+          [](const TrialConfig& c, const PyWorld& w, py::object seed_obj) {
+            const uint64_t seed = to_seed(seed_obj, "robot_start: seed");
             const double radius = c.planner.collision.robot_radius + c.start_clearance;
             Eigen::Vector3d start;
             {
@@ -113,7 +115,12 @@ void bind_trial_config(py::module_& m) {
       },
       py::arg("path") = py::none(),
       "The trial settings of a study config YAML (as `coexplore trial --config` reads it), or the defaults.");
-  m.def("trial_seed", &trial_stream_seed, py::arg("seed"), py::arg("stream"),
+  m.def(
+      "trial_seed",
+      [](py::object seed, py::object stream) {
+        return trial_stream_seed(to_seed(seed, "seed"), to_seed(stream, "stream"));
+      },
+      py::arg("seed"), py::arg("stream"),
         "The seed of one of a trial's random streams: 1 the robot's start, 2 the human view's noise, 1000 + k "
         "the noise of robot frame k.");
 }
@@ -134,8 +141,9 @@ void bind_sim(py::module_& m) {
                              "Heading of the human's optical axis about world z (rad).")
       .def(
           "render_depth",
-          [](const PyWorld& w, py::object pose_obj, const PyCamera& camera, double noise_stddev, uint64_t seed) {
+          [](const PyWorld& w, py::object pose_obj, const PyCamera& camera, double noise_stddev, py::object seed_obj) {
             const Eigen::Isometry3d pose = to_pose(pose_obj, "render_depth: pose");
+            const uint64_t seed = to_seed(seed_obj, "render_depth: seed");
             const SimulatedCamera cam = sim_camera(camera, noise_stddev, 1);
             std::optional<DepthImage> image;
             {
@@ -150,9 +158,10 @@ void bind_sim(py::module_& m) {
           "max range, and at the other pixels. `seed` drives the optional Gaussian noise.")
       .def(
           "capture",
-          [](const PyWorld& w, py::object pose_obj, const PyCamera& camera, double noise_stddev, uint64_t seed,
+          [](const PyWorld& w, py::object pose_obj, const PyCamera& camera, double noise_stddev, py::object seed_obj,
              int extra_downsample) {
             const Eigen::Isometry3d pose = to_pose(pose_obj, "capture: pose");
+            const uint64_t seed = to_seed(seed_obj, "capture: seed");
             const SimulatedCamera cam = sim_camera(camera, noise_stddev, extra_downsample);
             std::vector<Eigen::Vector3f> points;
             {
@@ -193,7 +202,7 @@ void bind_sim(py::module_& m) {
 
   m.def(
       "run_trial",
-      [](py::object env, const std::string& objective, uint64_t seed, std::optional<double> duration,
+      [](py::object env, const std::string& objective, py::object seed, std::optional<double> duration,
          py::object config) {
         TrialResult r = simulate_py_trial(env, objective, seed, duration, config);
         return py::make_tuple(r.series, r.summary);

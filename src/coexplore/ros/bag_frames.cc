@@ -41,7 +41,7 @@ constexpr size_t kMaxUnmatched = 16;
 struct PendingImage {
   sensor_msgs::ImageConstPtr msg;
   rosbag::MessageInstance where;
-  int number;
+  int64_t number;
 };
 
 // One camera stream: images and infos by stamp until they pair up.
@@ -49,7 +49,7 @@ struct Pairing {
   LiveStream stream;
   const DepthCamera* camera;
   BagReport::Stream* counts;
-  int images_seen = 0;
+  int64_t images_seen = 0;
   std::map<ros::Time, PendingImage> images;
   std::map<ros::Time, sensor_msgs::CameraInfoConstPtr> infos;
 };

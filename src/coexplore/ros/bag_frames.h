@@ -66,7 +66,7 @@ class BagFrames {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
     Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
     DepthCamera camera;  ///< from its camera info and the configured sensor
-    int number = 0;      ///< 1-based among its stream's image messages, for messages
+    int64_t number = 0;  ///< 1-based among its stream's image messages, for messages
   };
 
   /// Indexes `bag`: first every /tf and /tf_static into one tf2 cache spanning

@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "coexplore/base/allocation.h"
+
 namespace coexplore {
 
 bool valid_depth_scale(double metres_per_unit) { return metres_per_unit > 0.0 && metres_per_unit <= 1.0; }
@@ -133,7 +135,7 @@ std::vector<Eigen::Vector3f> DepthCamera::depth_to_points(const DepthImage& imag
 }
 
 DepthImage DepthCamera::points_to_depth(const std::vector<Eigen::Vector3f>& points) const {
-  DepthImage img{k_.width, k_.height, std::vector<float>(static_cast<size_t>(k_.width) * k_.height, 0.0f)};
+  DepthImage img{k_.width, k_.height, filled_vector(static_cast<size_t>(k_.width) * k_.height, 0.0f, "a depth image")};
   for (const auto& pf : points) {
     const Eigen::Vector3d p = pf.cast<double>();
     if (!p.allFinite()) continue;

@@ -8,6 +8,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "coexplore/base/allocation.h"
+
 namespace coexplore {
 
 void SimCameraOptions::validate() const {
@@ -132,7 +134,7 @@ DepthImage SimulatedCamera::render_depth(const RayScene& scene, const Eigen::Iso
   std::vector<Eigen::Vector3f> dirs;
   cast(scene, pose, seed, range, dirs);
   const Intrinsics& k = camera_.intrinsics();
-  DepthImage img{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height, 0.0f)};
+  DepthImage img{k.width, k.height, filled_vector(static_cast<size_t>(k.width) * k.height, 0.0f, "a depth image")};
   for (size_t i = 0; i < rays_.size(); ++i) {
     const float t = range[i];
     if (!(t <= camera_.max_range())) continue;  // no return

@@ -7,6 +7,7 @@
 #include "coexplore/experiments/study_config.h"
 #include "coexplore/experiments/study_plan.h"
 #include "coexplore/map/occupancy_model.h"
+#include "coexplore/sim/world.h"
 
 namespace coexplore {
 namespace {
@@ -34,7 +35,16 @@ TEST(StudyConfigTest, ShippedConfigsLoad) {
   // configs/paper_sim.yaml is the study `coexplore study` runs without a config:
   // the same trials, sensors, models and planner as default_study_config().
   const StudyConfig builtin = default_study_config();
-  for (const char* key : {"engine", "planner", "sim"}) EXPECT_EQ(sim.resolved[key], builtin.resolved[key]) << key;
+  for (const char* key : {"engine", "planner"}) EXPECT_EQ(sim.resolved[key], builtin.resolved[key]) << key;
+  // The file writes Table I's 0.3 m cells; the default takes each world's
+  // suggestion, which is 0.3 m in the study's four.
+  nlohmann::json sim_trial = sim.resolved["trial"], builtin_trial = builtin.resolved["trial"];
+  EXPECT_EQ(sim_trial["resolution"], 0.3);
+  EXPECT_EQ(builtin_trial["resolution"], 0.0);
+  for (const std::string& env : builtin.plan.environments) EXPECT_EQ(load_world(env).resolution, 0.3) << env;
+  sim_trial.erase("resolution");
+  builtin_trial.erase("resolution");
+  EXPECT_EQ(sim_trial, builtin_trial);
   EXPECT_EQ(to_json(sim.plan), to_json(builtin.plan));
   // The whole-box study keeps OctoMap's model and the rooms filling the map box.
   const StudyConfig whole_box = load_study_config(root / "configs/paper_sim_whole_box.yaml");
@@ -55,6 +65,26 @@ TEST(StudyConfigTest, ShippedConfigsLoad) {
   EXPECT_FALSE(sim.trial.always_update_distance);
   EXPECT_TRUE(load_study_config(write_config("always", "trial: {always_update_distance: true}\n"))
                   .trial.always_update_distance);
+}
+
+// Every key of the trial section is in the fingerprint with the value read,
+// so a changed default of any of them makes a different study.
+TEST(StudyConfigTest, TheFingerprintHoldsEveryTrialKey) {
+  const StudyConfig c = load_study_config(write_config(
+      "trial_keys",
+      "trial: {resolution: 0.25, start_clearance: 0.5, robot_extra_downsample: 3, robot_noise_stddev: 0.02,\n"
+      "        human_noise_stddev: 0.03, always_update_distance: true, human_view_interval_s: 0.5}\n"));
+  const nlohmann::json& t = c.resolved["trial"];
+  EXPECT_EQ(t.size(), 7u);
+  EXPECT_EQ(t["resolution"], 0.25);
+  EXPECT_EQ(t["start_clearance"], 0.5);
+  EXPECT_EQ(t["robot_extra_downsample"], 3);
+  EXPECT_EQ(t["robot_noise_stddev"], 0.02);
+  EXPECT_EQ(t["human_noise_stddev"], 0.03);
+  EXPECT_EQ(t["always_update_distance"], true);
+  EXPECT_EQ(t["human_view_interval_s"], 0.5);
+  // The defaults are recorded too, not only the keys a file sets.
+  EXPECT_EQ(default_study_config().resolved["trial"]["robot_extra_downsample"], 4);
 }
 
 // The error a config of `text` gives (written as coexplore_cfg_bad.yaml).

@@ -319,10 +319,19 @@ def test_unconvertible_arrays(seen):
     np.testing.assert_array_equal(seen.map.log_odds, before)
 
 
-def test_failed_copy_is_a_memory_error():
+def test_failed_copy_is_a_memory_error(tmp_path):
     """A conversion whose copy cannot be allocated (here a zero-stride view of
     2^40 rows, under a 3 GB address-space limit) raises MemoryError naming the
-    argument instead of crashing. Run in a child, which the limit confines."""
+    argument instead of crashing, and a map too large for memory (5e8 cells,
+    4.5 GB) one naming the map's array. Run in a child, which the limit confines."""
+    big = tmp_path / "big_grid.yaml"
+    text = (EXAMPLE / "config.yaml").read_text()
+    for old, new in [("min: [-1.5, -6.0, -0.9]", "min: [-20.0, -20.0, -10.0]"),
+                     ("max: [10.5, 6.0, 3.9]", "max: [20.0, 20.0, 10.0]"),
+                     ("resolution: 0.3", "resolution: 0.04")]:
+        assert old in text, old
+        text = text.replace(old, new)
+    big.write_text(text)
     import subprocess
     import sys
     import textwrap
@@ -338,7 +347,9 @@ def test_failed_copy_is_a_memory_error():
         for name, call in [("add_human_view: points", lambda: ex.add_human_view(0.0, pose, points=huge)),
                            ("contains: points", lambda: ex.map.contains(huge)),
                            ("score_viewpoints: poses",
-                            lambda: coexplore.score_viewpoints(ex.map, "oavi", np.broadcast_to(pose, (1 << 40, 4, 4))))]:
+                            lambda: coexplore.score_viewpoints(ex.map, "oavi", np.broadcast_to(pose, (1 << 40, 4, 4)))),
+                           ("out of memory for the map's",
+                            lambda: coexplore.Explorer(coexplore.load_config({str(big)!r}), "oavi"))]:
             try:
                 call()
             except MemoryError as e:
@@ -349,4 +360,4 @@ def test_failed_copy_is_a_memory_error():
     """)
     r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, f"rc {r.returncode}: {r.stdout} {r.stderr}"
-    assert r.stdout.count("MemoryError:") == 3, r.stdout
+    assert r.stdout.count("MemoryError:") == 4, r.stdout

@@ -106,3 +106,29 @@ def test_errors_name_the_argument(seen):
     far[:3, 3] = [1000.0, 0.0, 1.6]
     raises_one_line(lambda: coexplore.score_viewpoints(seen.map, "oavi", [np.eye(4), far]),
                     "score_viewpoints: poses[1]: viewpoint (1000, 0, 1.6) is outside the map")
+
+
+@pytest.mark.parametrize("seed, needles", [
+    (-1, ["seed: expected an int in [0, 2^64), got -1"]),
+    (1 << 64, ["seed: expected an int in [0, 2^64)"]),
+    ("3", ["seed: expected an int >= 0, got '3' (str)"]),
+    (2.0, ["seed: expected an int >= 0, got 2.0 (float)"]),
+    (True, ["seed: expected an int >= 0, got True (bool)"]),
+])
+def test_seeds_are_ints_in_range(seed, needles):
+    """A seed out of range or of another type is a one-line ValueError naming
+    the call and the value (pybind11's own conversion gives a many-line TypeError)."""
+    world = coexplore.load_world("single_wall")
+    cam = coexplore.Camera.d455(5.0, 8)
+    pose = world.human_pose
+    raises_one_line(lambda: coexplore.trial_seed(seed, 1), *needles)
+    raises_one_line(lambda: coexplore.trial_seed(1, seed), *[n.replace("seed:", "stream:") for n in needles])
+    raises_one_line(lambda: world.render_depth(pose, cam, seed=seed), "render_depth: " + needles[0])
+    raises_one_line(lambda: world.capture(pose, cam, seed=seed), "capture: " + needles[0])
+    raises_one_line(lambda: coexplore.load_trial_config().robot_start(world, seed), "robot_start: " + needles[0])
+    raises_one_line(lambda: coexplore.run_trial(world, "oavi", seed, duration=1.0), needles[0])
+
+
+def test_numpy_integer_seeds_are_seeds():
+    assert coexplore.trial_seed(np.int64(5), np.uint8(1)) == coexplore.trial_seed(5, 1)
+    assert coexplore.trial_seed((1 << 64) - 1, 0) == coexplore.trial_seed(np.uint64((1 << 64) - 1), 0)

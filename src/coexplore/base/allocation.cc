@@ -1,0 +1,12 @@
+#include "coexplore/base/allocation.h"
+
+#include <fmt/format.h>
+
+namespace coexplore {
+
+void throw_out_of_memory(std::string_view what, size_t count, size_t element_bytes) {
+  throw OutOfMemory(fmt::format("out of memory for {}: {} x {} bytes ({:.3g} GB)", what, count, element_bytes,
+                                double(count) * double(element_bytes) / 1e9));
+}
+
+}  // namespace coexplore
