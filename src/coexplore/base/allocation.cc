@@ -9,4 +9,6 @@ void throw_out_of_memory(std::string_view what, size_t count, size_t element_byt
                                 double(count) * double(element_bytes) / 1e9));
 }
 
+void throw_out_of_memory(std::string_view what) { throw OutOfMemory(fmt::format("out of memory for {}", what)); }
+
 }  // namespace coexplore

@@ -24,6 +24,24 @@ class OutOfMemory : public std::bad_alloc {
 
 /// Throws OutOfMemory: "out of memory for <what>: <count> x <element_bytes> bytes (<GB>)".
 [[noreturn]] void throw_out_of_memory(std::string_view what, size_t count, size_t element_bytes);
+/// Throws OutOfMemory: "out of memory for <what>".
+[[noreturn]] void throw_out_of_memory(std::string_view what);
+
+/// f(), where a plain std::bad_alloc (or std::length_error) from it becomes
+/// OutOfMemory naming `what`; an OutOfMemory passes through. For the places
+/// whose many buffers share one size setting, such as a camera's pixels.
+template <class F>
+decltype(auto) naming_out_of_memory(std::string_view what, F&& f) {
+  try {
+    return f();
+  } catch (const OutOfMemory&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw_out_of_memory(what);
+  } catch (const std::length_error&) {
+    throw_out_of_memory(what);
+  }
+}
 
 /// std::vector<T>(count, value), throwing OutOfMemory naming `what` when it cannot be allocated.
 template <class T>

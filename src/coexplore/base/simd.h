@@ -8,12 +8,15 @@
 // SSE2 code elsewhere. Lane-wise IEEE operations in a fixed order give the
 // same bits either way; the AVX2 target adds no fused multiply-add, and the
 // layers build with -ffp-contract=off (cmake/Layer.cmake), so GCC contracts
-// nothing even under -march=native. GCC's -Wpsabi note (32-byte vectors are
-// passed differently with AVX) is off project-wide (CMakeLists.txt): these
-// vectors never cross a call that is not inlined.
+// nothing even under -march=native. Including this header silences -Wpsabi for the rest of
+// the file: it notes that 32-byte vectors are passed differently with AVX,
+// and these never cross a call that is not inlined. (The project's own
+// -Wno-psabi does not reach a user's build of the installed headers.)
 
 #include <cstdint>
 #include <cstring>
+
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace coexplore::simd {
 

@@ -40,7 +40,8 @@ std::string claim_study_dir(const fs::path& dir, const nlohmann::json& config) {
     }
     if (existing.value("fingerprint", "") != fp) {
       throw std::invalid_argument(fmt::format(
-          "{} holds a different study (fingerprint {} != {}); choose another --out",
+          "{} holds a different study (fingerprint {} != {}: another config, or settings resolved by another "
+          "version of coexplore); choose another --out",
           dir.string(), existing.value("fingerprint", "?"), fp));
     }
     return fp;

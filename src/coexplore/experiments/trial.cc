@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "coexplore/base/allocation.h"
 #include "coexplore/base/atomic_file.h"
 #include "coexplore/io/map_writers.h"
 #include "coexplore/io/point_cloud.h"
@@ -324,7 +325,8 @@ TrialOutcome TrialRun::run() {
   }
   summarise();
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  out_.map = std::make_unique<OccupancyGrid>(explorer_.map());
+  out_.map = naming_out_of_memory("the trial's copy of its final map",
+                                  [&] { return std::make_unique<OccupancyGrid>(explorer_.map()); });
   out_.stats = explorer_.stats();
   if (recorder_) recorder_->finish();
   return std::move(out_);

@@ -7,10 +7,12 @@
 namespace coexplore {
 namespace {
 
-// What an allocation of one value per cell holds, for its out-of-memory error.
+// What an allocation of one value per cell holds, for its out-of-memory
+// error, with what the whole map needs.
 std::string cells_of(const char* what, const GridGeometry& g) {
-  return fmt::format("the map's {} ({} x {} x {} cells of {} m)", what, g.dims().x(), g.dims().y(), g.dims().z(),
-                     g.resolution());
+  return fmt::format("the map's {} ({} x {} x {} cells of {} m; the map needs {:.3g} GB in all)", what, g.dims().x(),
+                     g.dims().y(), g.dims().z(), g.resolution(),
+                     double(g.num_cells()) * kMapBytesPerCell / 1e9);
 }
 
 }  // namespace

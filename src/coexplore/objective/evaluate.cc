@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "coexplore/base/allocation.h"
 #include "coexplore/map/entropy.h"
 #include "coexplore/map/ray_caster.h"
 
@@ -64,8 +65,10 @@ struct DistinctCells {
   uint32_t epoch = 0;
   void begin(size_t num_cells) {
     if (stamp.size() != num_cells || ++epoch == 0) {
-      stamp.assign(num_cells, 0);
-      slot.resize(num_cells);
+      naming_out_of_memory("the objective's per-cell scratch (8 bytes a map cell, one per thread)", [&] {
+        stamp.assign(num_cells, 0);
+        slot.resize(num_cells);
+      });
       epoch = 1;
     }
     cells.clear();

@@ -173,10 +173,13 @@ py::array grid_array(const std::vector<T>& values, const Eigen::Vector3i& dims);
 py::object to_python(const nlohmann::json& j);
 /// A str or os.PathLike as a filesystem path (TypeError otherwise).
 std::string to_path(py::handle obj);
-/// An int (or numpy integer) in [0, 2^64) as a seed: ValueError "{what}: ..."
-/// naming the value otherwise, where pybind11's own conversion gives a
-/// many-line TypeError.
+/// An int (or numpy integer, not a bool) in [0, 2^64) as a seed: ValueError
+/// "{what}: ..." naming the value otherwise, where pybind11's own conversion
+/// gives a many-line TypeError.
 uint64_t to_seed(py::handle obj, const char* what);
+/// The same for an int of C++'s `int` range (sizes, downsampling): the
+/// callee checks what values make sense.
+int to_int(py::handle obj, const char* what);
 
 /// The engine config `coexplore map` and `coexplore replay` take, at a str or os.PathLike path.
 ExplorerConfig load_config(py::object path);

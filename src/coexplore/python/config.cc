@@ -31,10 +31,12 @@ void bind_config(py::module_& m) {
                        "A pinhole depth camera (optical frame: z forward, x right, y down): intrinsics in pixels, "
                        "range limits in metres, the downsampling k (every k-th pixel is used) and depth_scale, "
                        "the metres per unit of its uint16 depth images.")
-      .def(py::init([](int width, int height, double fx, double fy, double cx, double cy, double min_range,
-                       double max_range, int downsample, double depth_scale) {
+      .def(py::init([](py::object width, py::object height, double fx, double fy, double cx, double cy,
+                       double min_range, double max_range, py::object downsample, double depth_scale) {
+             const int w = to_int(width, "Camera: width"), h = to_int(height, "Camera: height");
+             const int ds = to_int(downsample, "Camera: downsample");
              return make_camera("Camera", [&] {
-               return DepthCamera({width, height, fx, fy, cx, cy}, min_range, max_range, downsample);
+               return DepthCamera({w, h, fx, fy, cx, cy}, min_range, max_range, ds);
              }, depth_scale);
            }),
            py::arg("width"), py::arg("height"), py::arg("fx"), py::arg("fy"), py::arg("cx"), py::arg("cy"),
@@ -44,8 +46,9 @@ void bind_config(py::module_& m) {
            "downsampling.")
       .def_static(
           "d455",
-          [](double max_range, int downsample, double min_range, double depth_scale) {
-            return make_camera("Camera.d455", [&] { return DepthCamera::D455(max_range, downsample, min_range); },
+          [](double max_range, py::object downsample, double min_range, double depth_scale) {
+            const int ds = to_int(downsample, "Camera.d455: downsample");
+            return make_camera("Camera.d455", [&] { return DepthCamera::D455(max_range, ds, min_range); },
                                depth_scale);
           },
           py::arg("max_range"), py::arg("downsample"), py::arg("min_range") = 0.1, py::arg("depth_scale") = 0.001,

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 #include "coexplore/base/allocation.h"
@@ -160,11 +161,7 @@ Points::Points(py::handle obj, const char* what) {
     return;
   }
   const auto d = c_array<double>(array_, what);
-  try {
-    copy_.resize(n);
-  } catch (const std::bad_alloc&) {
-    raise_memory_error(fmt::format("{}: out of memory for a float32 copy of {} points", what, n));
-  }
+  naming_out_of_memory(fmt::format("a float32 copy of {} ({} points)", what, n), [&] { copy_.resize(n); });
   for (size_t i = 0; i < n; ++i) copy_[i] = Eigen::Vector3d(d.data()[3 * i], d.data()[3 * i + 1], d.data()[3 * i + 2]).cast<float>();
   span_ = copy_;
 }
@@ -267,21 +264,53 @@ std::string to_path(py::handle obj) {
   return path;
 }
 
-uint64_t to_seed(py::handle obj, const char* what) {
-  const std::string shown = py::repr(obj).cast<std::string>();
-  // bool is an int to Python, but True as a seed is a slip.
-  if (PyBool_Check(obj.ptr()) || !PyIndex_Check(obj.ptr())) {
-    throw std::invalid_argument(fmt::format("{}: expected an int >= 0, got {} ({})", what, shown.substr(0, 80),
-                                            py::type::of(obj).attr("__name__").cast<std::string>()));
+namespace {
+
+// repr(obj) for a message, cut to 60 characters; one that fails (a raising
+// __repr__, an int too long for str) is named by its type.
+std::string shown(py::handle obj) {
+  std::string type = py::str(py::type::of(obj).attr("__name__")).cast<std::string>();
+  try {
+    std::string r = py::repr(obj).cast<std::string>();
+    return r.size() > 60 ? r.substr(0, 57) + "..." : r;
+  } catch (const py::error_already_set&) {
+    return "an unprintable " + type;
   }
-  const auto index = py::reinterpret_steal<py::object>(PyNumber_Index(obj.ptr()));
-  if (!index) throw py::error_already_set();
+}
+
+// obj as a Python int: Python's and numpy's integers, not bools (True as a
+// count or seed is a slip) and not arrays of several values.
+py::object integer_of(py::handle obj, const char* what, const std::string& expected) {
+  const bool is_bool = PyBool_Check(obj.ptr()) || py::isinstance(obj, py::module_::import("numpy").attr("bool_"));
+  if (!is_bool && PyIndex_Check(obj.ptr())) {
+    if (PyObject* index = PyNumber_Index(obj.ptr())) return py::reinterpret_steal<py::object>(index);
+    PyErr_Clear();  // an array of several values, say
+  }
+  throw std::invalid_argument(fmt::format("{}: expected {}, got {} ({})", what, expected, shown(obj),
+                                          py::str(py::type::of(obj).attr("__name__")).cast<std::string>()));
+}
+
+}  // namespace
+
+uint64_t to_seed(py::handle obj, const char* what) {
+  const py::object index = integer_of(obj, what, "an int >= 0");
   const unsigned long long v = PyLong_AsUnsignedLongLong(index.ptr());
   if (v == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
     PyErr_Clear();  // negative or too large
-    throw std::invalid_argument(fmt::format("{}: expected an int in [0, 2^64), got {}", what, shown.substr(0, 80)));
+    throw std::invalid_argument(fmt::format("{}: expected an int in [0, 2^64), got {}", what, shown(obj)));
   }
   return v;
+}
+
+int to_int(py::handle obj, const char* what) {
+  const py::object index = integer_of(obj, what, "an int");
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (overflow != 0 || v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+    throw std::invalid_argument(
+        fmt::format("{}: expected an int in [-2^31, 2^31), got {}", what, shown(obj)));
+  }
+  return static_cast<int>(v);
 }
 
 }  // namespace coexplore::python

@@ -41,9 +41,8 @@ struct TrialResult {
   std::shared_ptr<MapData> map;
 };
 
-TrialResult simulate_py_trial(py::object env, const std::string& objective, py::object seed_obj,
+TrialResult simulate_py_trial(py::object env, const std::string& objective, uint64_t seed,
                               std::optional<double> duration, py::object config) {
-  const uint64_t seed = to_seed(seed_obj, "seed");
   TrialConfig tc = config.is_none() ? default_study_config().trial
                    : py::isinstance<TrialConfig>(config) ? config.cast<TrialConfig>()
                                                           : load_study_config(to_path(config)).trial;
@@ -118,11 +117,11 @@ void bind_trial_config(py::module_& m) {
   m.def(
       "trial_seed",
       [](py::object seed, py::object stream) {
-        return trial_stream_seed(to_seed(seed, "seed"), to_seed(stream, "stream"));
+        return trial_stream_seed(to_seed(seed, "trial_seed: seed"), to_seed(stream, "trial_seed: stream"));
       },
       py::arg("seed"), py::arg("stream"),
-        "The seed of one of a trial's random streams: 1 the robot's start, 2 the human view's noise, 1000 + k "
-        "the noise of robot frame k.");
+      "The seed of one of a trial's random streams: 1 the robot's start, 2 the human view's noise, 1000 + k "
+      "the noise of robot frame k.");
 }
 
 }  // namespace
@@ -159,10 +158,10 @@ void bind_sim(py::module_& m) {
       .def(
           "capture",
           [](const PyWorld& w, py::object pose_obj, const PyCamera& camera, double noise_stddev, py::object seed_obj,
-             int extra_downsample) {
+             py::object extra_obj) {
             const Eigen::Isometry3d pose = to_pose(pose_obj, "capture: pose");
             const uint64_t seed = to_seed(seed_obj, "capture: seed");
-            const SimulatedCamera cam = sim_camera(camera, noise_stddev, extra_downsample);
+            const SimulatedCamera cam = sim_camera(camera, noise_stddev, to_int(extra_obj, "capture: extra_downsample"));
             std::vector<Eigen::Vector3f> points;
             {
               py::gil_scoped_release release;
@@ -204,7 +203,7 @@ void bind_sim(py::module_& m) {
       "run_trial",
       [](py::object env, const std::string& objective, py::object seed, std::optional<double> duration,
          py::object config) {
-        TrialResult r = simulate_py_trial(env, objective, seed, duration, config);
+        TrialResult r = simulate_py_trial(env, objective, to_seed(seed, "run_trial: seed"), duration, config);
         return py::make_tuple(r.series, r.summary);
       },
       py::arg("env"), py::arg("objective"), py::arg("seed"), py::arg("duration") = py::none(),
@@ -215,10 +214,16 @@ void bind_sim(py::module_& m) {
       "(timeseries.csv) as a dict of float64 arrays t, roi_entropy, map_entropy, x, y, z, yaw, plan_ms, and "
       "summary.json as a dict. simulate_trial gives the trajectory and the final map too. Like `coexplore "
       "trial` it runs to the end: Ctrl-C is seen once it returns (other Python threads run meanwhile).");
-  m.def("simulate_trial", &simulate_py_trial, py::arg("env"), py::arg("objective"), py::arg("seed"),
-        py::arg("duration") = py::none(), py::arg("config") = py::none(),
-        "run_trial's trial, with everything it leaves: a TrialResult with the series and summary of run_trial, "
-        "the robot's position at every mapping step and the final map.");
+  m.def(
+      "simulate_trial",
+      [](py::object env, const std::string& objective, py::object seed, std::optional<double> duration,
+         py::object config) {
+        return simulate_py_trial(env, objective, to_seed(seed, "simulate_trial: seed"), duration, config);
+      },
+      py::arg("env"), py::arg("objective"), py::arg("seed"),
+      py::arg("duration") = py::none(), py::arg("config") = py::none(),
+      "run_trial's trial, with everything it leaves: a TrialResult with the series and summary of run_trial, "
+      "the robot's position at every mapping step and the final map.");
 }
 
 }  // namespace coexplore::python

@@ -96,7 +96,7 @@ std::optional<Eigen::Vector2d> DepthCamera::project(const Eigen::Vector3d& p) co
 
 std::vector<Eigen::Vector3f> DepthCamera::unit_rays() const {
   std::vector<Eigen::Vector3f> rays;
-  rays.reserve(static_cast<size_t>(rows()) * cols());
+  naming_out_of_memory(pixel_buffers_of(*this), [&] { rays.reserve(static_cast<size_t>(rows()) * cols()); });
   for (int v = 0; v < k_.height; v += ds_) {
     for (int u = 0; u < k_.width; u += ds_) {
       rays.push_back(back_project(u, v, 1.0).normalized().cast<float>());
@@ -114,7 +114,7 @@ std::vector<Eigen::Vector3f> DepthCamera::depth_to_points(const DepthImage& imag
                                             image.height, k_.width, k_.height));
   }
   std::vector<Eigen::Vector3f> out;
-  out.reserve(static_cast<size_t>(rows()) * cols());
+  naming_out_of_memory(pixel_buffers_of(*this), [&] { out.reserve(static_cast<size_t>(rows()) * cols()); });
   const double beyond = max_range_ * 1.01 + 1e-3;
   for (int v = 0; v < k_.height; v += ds_) {
     for (int u = 0; u < k_.width; u += ds_) {
@@ -135,7 +135,8 @@ std::vector<Eigen::Vector3f> DepthCamera::depth_to_points(const DepthImage& imag
 }
 
 DepthImage DepthCamera::points_to_depth(const std::vector<Eigen::Vector3f>& points) const {
-  DepthImage img{k_.width, k_.height, filled_vector(static_cast<size_t>(k_.width) * k_.height, 0.0f, "a depth image")};
+  DepthImage img{k_.width, k_.height,
+                 filled_vector(static_cast<size_t>(k_.width) * k_.height, 0.0f, pixel_buffers_of(*this))};
   for (const auto& pf : points) {
     const Eigen::Vector3d p = pf.cast<double>();
     if (!p.allFinite()) continue;
@@ -148,6 +149,11 @@ DepthImage DepthCamera::points_to_depth(const std::vector<Eigen::Vector3f>& poin
     if (d == 0.0f || p.z() < d) d = static_cast<float>(p.z());
   }
   return img;
+}
+
+std::string pixel_buffers_of(const DepthCamera& camera) {
+  return fmt::format("the per-pixel buffers of a {} x {} camera (downsample {})", camera.intrinsics().width,
+                     camera.intrinsics().height, camera.downsample());
 }
 
 }  // namespace coexplore

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace coexplore {
@@ -102,5 +103,9 @@ class DepthCamera {
   double min_range_, max_range_;
   int ds_;
 };
+
+/// "the per-pixel buffers of a W x H camera (downsample d)": what runs out
+/// when a camera's rays, points or images cannot be allocated.
+std::string pixel_buffers_of(const DepthCamera& camera);
 
 }  // namespace coexplore

@@ -21,7 +21,7 @@ void SimCameraOptions::validate() const {
   }
 }
 
-SimulatedCamera::SimulatedCamera(const DepthCamera& camera, SimCameraOptions options)
+SimulatedCamera::SimulatedCamera(const DepthCamera& camera, SimCameraOptions options) try
     : camera_(camera), options_(options) {
   options_.validate();
   const Intrinsics& k = camera_.intrinsics();
@@ -43,6 +43,8 @@ SimulatedCamera::SimulatedCamera(const DepthCamera& camera, SimCameraOptions opt
     return px;
   };
   const std::vector<int> us = axis(k.width), vs = axis(k.height);
+  rays_.reserve(us.size() * vs.size());  // all at once: a camera too large fails before filling memory
+  pixels_.reserve(us.size() * vs.size());
   for (int v : vs) {
     for (int u : us) {
       // Same construction as DepthCamera::unit_rays(), so both agree bit for bit.
@@ -60,6 +62,8 @@ SimulatedCamera::SimulatedCamera(const DepthCamera& camera, SimCameraOptions opt
       }
     }
   }
+} catch (const std::bad_alloc&) {
+  throw_out_of_memory(pixel_buffers_of(camera));
 }
 
 void SimulatedCamera::cast(const RayScene& scene, const Eigen::Isometry3d& pose, uint64_t seed,
@@ -97,9 +101,11 @@ void SimulatedCamera::capture(const RayScene& scene, const Eigen::Isometry3d& po
                               std::vector<Eigen::Vector3f>& out, CaptureStats* stats) const {
   thread_local std::vector<float> range;
   thread_local std::vector<Eigen::Vector3f> dirs;
-  cast(scene, pose, seed, range, dirs);
-  out.clear();
-  out.reserve(rays_.size());
+  naming_out_of_memory(pixel_buffers_of(camera_), [&] {
+    cast(scene, pose, seed, range, dirs);
+    out.clear();
+    out.reserve(rays_.size());
+  });
   CaptureStats s;
   s.rays = static_cast<int64_t>(rays_.size());
   const Eigen::Vector3f origin = pose.translation().cast<float>();
@@ -132,9 +138,11 @@ DepthImage SimulatedCamera::render_depth(const RayScene& scene, const Eigen::Iso
                                          uint64_t seed) const {
   std::vector<float> range;
   std::vector<Eigen::Vector3f> dirs;
-  cast(scene, pose, seed, range, dirs);
   const Intrinsics& k = camera_.intrinsics();
-  DepthImage img{k.width, k.height, filled_vector(static_cast<size_t>(k.width) * k.height, 0.0f, "a depth image")};
+  DepthImage img = naming_out_of_memory(pixel_buffers_of(camera_), [&] {
+    cast(scene, pose, seed, range, dirs);
+    return DepthImage{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height, 0.0f)};
+  });
   for (size_t i = 0; i < rays_.size(); ++i) {
     const float t = range[i];
     if (!(t <= camera_.max_range())) continue;  // no return

@@ -28,5 +28,37 @@ TEST(Allocation, ASizeNoMachineHoldsIsANamedBadAlloc) {
   }
 }
 
+TEST(Allocation, AFailedAllocationIsANamedBadAlloc) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer aborts on an allocation this large instead of throwing";
+#else
+  // 2^58 eight-byte elements (2 EiB): within max_size(), so operator new itself fails.
+  const size_t count = size_t{1} << 58;
+  try {
+    (void)filled_vector<uint64_t>(count, 0, "two exbibytes");
+    FAIL() << "allocated 2 EiB";
+  } catch (const std::bad_alloc& e) {
+    EXPECT_NE(std::string(e.what()).find("out of memory for two exbibytes: "), std::string::npos) << e.what();
+  }
+#endif
+}
+
+TEST(Allocation, NamingOutOfMemoryRenamesAPlainBadAllocOnly) {
+  try {
+    naming_out_of_memory("the camera's rays", []() -> int { throw std::bad_alloc(); });
+    FAIL() << "no exception";
+  } catch (const OutOfMemory& e) {
+    EXPECT_STREQ(e.what(), "out of memory for the camera's rays");
+  }
+  // An OutOfMemory from inside keeps its own, more precise message.
+  try {
+    naming_out_of_memory("the outer buffers", [] { throw_out_of_memory("the inner array", 3, 4); });
+    FAIL() << "no exception";
+  } catch (const OutOfMemory& e) {
+    EXPECT_NE(std::string(e.what()).find("the inner array: 3 x 4 bytes"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(naming_out_of_memory("nothing", [] { return 7; }), 7);
+}
+
 }  // namespace
 }  // namespace coexplore

@@ -35,12 +35,12 @@ TEST(StudyConfigTest, ShippedConfigsLoad) {
   // configs/paper_sim.yaml is the study `coexplore study` runs without a config:
   // the same trials, sensors, models and planner as default_study_config().
   const StudyConfig builtin = default_study_config();
-  for (const char* key : {"engine", "planner"}) EXPECT_EQ(sim.resolved[key], builtin.resolved[key]) << key;
+  for (const char* key : {"engine", "planner"}) EXPECT_EQ(sim.resolved.at(key), builtin.resolved.at(key)) << key;
   // The file writes Table I's 0.3 m cells; the default takes each world's
   // suggestion, which is 0.3 m in the study's four.
-  nlohmann::json sim_trial = sim.resolved["trial"], builtin_trial = builtin.resolved["trial"];
-  EXPECT_EQ(sim_trial["resolution"], 0.3);
-  EXPECT_EQ(builtin_trial["resolution"], 0.0);
+  nlohmann::json sim_trial = sim.resolved.at("trial"), builtin_trial = builtin.resolved.at("trial");
+  EXPECT_EQ(sim_trial.at("resolution"), 0.3);
+  EXPECT_EQ(builtin_trial.at("resolution"), 0.0);
   for (const std::string& env : builtin.plan.environments) EXPECT_EQ(load_world(env).resolution, 0.3) << env;
   sim_trial.erase("resolution");
   builtin_trial.erase("resolution");
@@ -74,17 +74,17 @@ TEST(StudyConfigTest, TheFingerprintHoldsEveryTrialKey) {
       "trial_keys",
       "trial: {resolution: 0.25, start_clearance: 0.5, robot_extra_downsample: 3, robot_noise_stddev: 0.02,\n"
       "        human_noise_stddev: 0.03, always_update_distance: true, human_view_interval_s: 0.5}\n"));
-  const nlohmann::json& t = c.resolved["trial"];
+  const nlohmann::json& t = c.resolved.at("trial");
   EXPECT_EQ(t.size(), 7u);
-  EXPECT_EQ(t["resolution"], 0.25);
-  EXPECT_EQ(t["start_clearance"], 0.5);
-  EXPECT_EQ(t["robot_extra_downsample"], 3);
-  EXPECT_EQ(t["robot_noise_stddev"], 0.02);
-  EXPECT_EQ(t["human_noise_stddev"], 0.03);
-  EXPECT_EQ(t["always_update_distance"], true);
-  EXPECT_EQ(t["human_view_interval_s"], 0.5);
+  EXPECT_EQ(t.at("resolution"), 0.25);
+  EXPECT_EQ(t.at("start_clearance"), 0.5);
+  EXPECT_EQ(t.at("robot_extra_downsample"), 3);
+  EXPECT_EQ(t.at("robot_noise_stddev"), 0.02);
+  EXPECT_EQ(t.at("human_noise_stddev"), 0.03);
+  EXPECT_EQ(t.at("always_update_distance"), true);
+  EXPECT_EQ(t.at("human_view_interval_s"), 0.5);
   // The defaults are recorded too, not only the keys a file sets.
-  EXPECT_EQ(default_study_config().resolved["trial"]["robot_extra_downsample"], 4);
+  EXPECT_EQ(default_study_config().resolved.at("trial").at("robot_extra_downsample"), 4);
 }
 
 // The error a config of `text` gives (written as coexplore_cfg_bad.yaml).

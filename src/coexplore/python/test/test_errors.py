@@ -322,13 +322,15 @@ def test_unconvertible_arrays(seen):
 def test_failed_copy_is_a_memory_error(tmp_path):
     """A conversion whose copy cannot be allocated (here a zero-stride view of
     2^40 rows, under a 3 GB address-space limit) raises MemoryError naming the
-    argument instead of crashing, and a map too large for memory (5e8 cells,
-    4.5 GB) one naming the map's array. Run in a child, which the limit confines."""
+    argument instead of crashing, and a map too large for memory (2e9 cells:
+    its first array, 8.2 GB, already fails) one naming the map's array, and a
+    camera of 2^28 pixels one naming its buffers. Run in a child, which the
+    limit confines."""
     big = tmp_path / "big_grid.yaml"
     text = (EXAMPLE / "config.yaml").read_text()
     for old, new in [("min: [-1.5, -6.0, -0.9]", "min: [-20.0, -20.0, -10.0]"),
                      ("max: [10.5, 6.0, 3.9]", "max: [20.0, 20.0, 10.0]"),
-                     ("resolution: 0.3", "resolution: 0.04")]:
+                     ("resolution: 0.3", "resolution: 0.025")]:
         assert old in text, old
         text = text.replace(old, new)
     big.write_text(text)
@@ -344,12 +346,16 @@ def test_failed_copy_is_a_memory_error(tmp_path):
         pose = np.eye(4)
         pose[:3, 3] = {HUMAN_POSE[:3, 3].tolist()!r}
         huge = np.broadcast_to(np.float32([0, 0, 4]), (1 << 40, 3))  # a view: no memory
+        world = coexplore.load_world("single_wall")
+        wide = coexplore.Camera(16384, 16384, 8000.0, 8000.0, 8192.0, 8192.0)  # 2^28 rays: 6 GB of buffers
         for name, call in [("add_human_view: points", lambda: ex.add_human_view(0.0, pose, points=huge)),
                            ("contains: points", lambda: ex.map.contains(huge)),
                            ("score_viewpoints: poses",
                             lambda: coexplore.score_viewpoints(ex.map, "oavi", np.broadcast_to(pose, (1 << 40, 4, 4)))),
                            ("out of memory for the map's",
-                            lambda: coexplore.Explorer(coexplore.load_config({str(big)!r}), "oavi"))]:
+                            lambda: coexplore.Explorer(coexplore.load_config({str(big)!r}), "oavi")),
+                           ("out of memory for the per-pixel buffers of a 16384 x 16384 camera",
+                            lambda: world.render_depth(world.human_pose, wide))]:
             try:
                 call()
             except MemoryError as e:
@@ -360,4 +366,4 @@ def test_failed_copy_is_a_memory_error(tmp_path):
     """)
     r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, f"rc {r.returncode}: {r.stdout} {r.stderr}"
-    assert r.stdout.count("MemoryError:") == 4, r.stdout
+    assert r.stdout.count("MemoryError:") == 5, r.stdout

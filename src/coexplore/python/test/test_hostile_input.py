@@ -114,6 +114,9 @@ def test_errors_name_the_argument(seen):
     ("3", ["seed: expected an int >= 0, got '3' (str)"]),
     (2.0, ["seed: expected an int >= 0, got 2.0 (float)"]),
     (True, ["seed: expected an int >= 0, got True (bool)"]),
+    (np.True_, ["seed: expected an int >= 0, got True (bool"]),
+    (np.arange(3), ["seed: expected an int >= 0, got array([0, 1, 2]) (ndarray)"]),
+    pytest.param(-(10 ** 5000), ["seed: expected an int in [0, 2^64), got an unprintable int"], id="5001-digits"),
 ])
 def test_seeds_are_ints_in_range(seed, needles):
     """A seed out of range or of another type is a one-line ValueError naming
@@ -121,14 +124,37 @@ def test_seeds_are_ints_in_range(seed, needles):
     world = coexplore.load_world("single_wall")
     cam = coexplore.Camera.d455(5.0, 8)
     pose = world.human_pose
-    raises_one_line(lambda: coexplore.trial_seed(seed, 1), *needles)
-    raises_one_line(lambda: coexplore.trial_seed(1, seed), *[n.replace("seed:", "stream:") for n in needles])
+    raises_one_line(lambda: coexplore.trial_seed(seed, 1), "trial_seed: " + needles[0])
+    raises_one_line(lambda: coexplore.trial_seed(1, seed), "trial_seed: " + needles[0].replace("seed:", "stream:"))
     raises_one_line(lambda: world.render_depth(pose, cam, seed=seed), "render_depth: " + needles[0])
     raises_one_line(lambda: world.capture(pose, cam, seed=seed), "capture: " + needles[0])
     raises_one_line(lambda: coexplore.load_trial_config().robot_start(world, seed), "robot_start: " + needles[0])
-    raises_one_line(lambda: coexplore.run_trial(world, "oavi", seed, duration=1.0), needles[0])
+    raises_one_line(lambda: coexplore.run_trial(world, "oavi", seed, duration=1.0), "run_trial: " + needles[0])
+    raises_one_line(lambda: coexplore.simulate_trial(world, "oavi", seed, duration=1.0),
+                    "simulate_trial: " + needles[0])
 
 
 def test_numpy_integer_seeds_are_seeds():
     assert coexplore.trial_seed(np.int64(5), np.uint8(1)) == coexplore.trial_seed(5, 1)
     assert coexplore.trial_seed((1 << 64) - 1, 0) == coexplore.trial_seed(np.uint64((1 << 64) - 1), 0)
+
+
+class LoudInt(int):
+    def __repr__(self):
+        raise RuntimeError("no repr")
+
+
+def test_a_valid_seed_is_never_printed():
+    assert coexplore.trial_seed(LoudInt(3), 1) == coexplore.trial_seed(3, 1)
+
+
+def test_camera_sizes_are_ints():
+    raises_one_line(lambda: coexplore.Camera("4", 3, 2.5, 2.5, 1.5, 1.0), "Camera: width: expected an int, got '4'")
+    raises_one_line(lambda: coexplore.Camera(4, 3.0, 2.5, 2.5, 1.5, 1.0), "Camera: height: expected an int, got 3.0")
+    raises_one_line(lambda: coexplore.Camera(4, 3, 2.5, 2.5, 1.5, 1.0, downsample=1 << 40),
+                    "Camera: downsample: expected an int in [-2^31, 2^31)")
+    raises_one_line(lambda: coexplore.Camera.d455(5.0, True), "Camera.d455: downsample: expected an int, got True")
+    assert coexplore.Camera.d455(5.0, np.int32(2)).downsample == 2
+    world = coexplore.load_world("single_wall")
+    raises_one_line(lambda: world.capture(world.human_pose, coexplore.Camera.d455(5.0, 8), extra_downsample=2.0),
+                    "capture: extra_downsample: expected an int, got 2.0")
