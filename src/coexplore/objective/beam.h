@@ -55,7 +55,7 @@ inline constexpr size_t kCsqmiPad = 3;
 /// Starts a beam of at most max_cells cells in `scratch` (grown if needed).
 inline CsqmiBeam csqmi_begin(CsqmiScratch& scratch, size_t max_cells) {
   const size_t need = max_cells + 1 + kCsqmiPad;  // cells, e_0, padding
-  if (scratch.p.size() < need) {
+  if (scratch.p.size() < need || scratch.v.size() < need || scratch.mu.size() < need) {
     scratch.p.resize(need);
     scratch.v.resize(need);
     scratch.mu.resize(need);

@@ -64,7 +64,8 @@ struct DistinctCells {
   std::vector<Terms> terms;
   uint32_t epoch = 0;
   void begin(size_t num_cells) {
-    if (stamp.size() != num_cells || ++epoch == 0) {
+    // Both sizes: a failed allocation may leave one array grown and not the other.
+    if (stamp.size() != num_cells || slot.size() != num_cells || ++epoch == 0) {
       naming_out_of_memory("the objective's per-cell scratch (8 bytes a map cell, one per thread)", [&] {
         stamp.assign(num_cells, 0);
         slot.resize(num_cells);
@@ -154,7 +155,7 @@ ViewpointEvaluation evaluate_impl(const OccupancyGrid& map, const Eigen::Isometr
   Scratch& s = thread_scratch();
   s.memo.configure(ClampRule::from(params, map.model()));
   const size_t cap = RayCaster::max_ray_cells(g, range);
-  if (s.index.size() < 4 * cap) {
+  if (s.index.size() < 4 * cap || s.mu.size() < 4 * cap) {
     s.index.resize(4 * cap);
     s.mu.resize(4 * cap);
   }

@@ -273,7 +273,7 @@ std::string shown(py::handle obj) {
   try {
     std::string r = py::repr(obj).cast<std::string>();
     return r.size() > 60 ? r.substr(0, 57) + "..." : r;
-  } catch (const py::error_already_set&) {
+  } catch (const std::exception&) {  // Python's error, or a repr that is no UTF-8 (a lone surrogate)
     return "an unprintable " + type;
   }
 }
@@ -284,7 +284,10 @@ py::object integer_of(py::handle obj, const char* what, const std::string& expec
   const bool is_bool = PyBool_Check(obj.ptr()) || py::isinstance(obj, py::module_::import("numpy").attr("bool_"));
   if (!is_bool && PyIndex_Check(obj.ptr())) {
     if (PyObject* index = PyNumber_Index(obj.ptr())) return py::reinterpret_steal<py::object>(index);
-    PyErr_Clear();  // an array of several values, say
+    // An array of several values raises TypeError; anything else (a
+    // KeyboardInterrupt in __index__, say) goes on as it is.
+    if (!PyErr_ExceptionMatches(PyExc_TypeError)) throw py::error_already_set();
+    PyErr_Clear();
   }
   throw std::invalid_argument(fmt::format("{}: expected {}, got {} ({})", what, expected, shown(obj),
                                           py::str(py::type::of(obj).attr("__name__")).cast<std::string>()));

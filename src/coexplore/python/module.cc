@@ -3,7 +3,8 @@
 // (std::invalid_argument, e.g. a wrong shape or dtype, a non-finite value, a
 // pose that is not rigid, a bad config key) is a ValueError, anything else
 // (std::logic_error, std::runtime_error) a RuntimeError, and an allocation that
-// fails a MemoryError naming the array and its size (base/allocation.h).
+// fails a MemoryError (the large ones, sized by the map or the camera, name
+// what ran out: base/allocation.h).
 #include "coexplore/python/bindings.h"
 
 PYBIND11_MODULE(coexplore, m) {

@@ -6,6 +6,14 @@
 
 #include "coexplore/base/allocation.h"
 
+// GCC says __SANITIZE_ADDRESS__, clang __has_feature (nested: GCC 12 has no
+// __has_feature, and an #if using it would not parse).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define COEXPLORE_TEST_UNDER_ASAN 1
+#endif
+#endif
+
 namespace coexplore {
 namespace {
 
@@ -29,7 +37,7 @@ TEST(Allocation, ASizeNoMachineHoldsIsANamedBadAlloc) {
 }
 
 TEST(Allocation, AFailedAllocationIsANamedBadAlloc) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(COEXPLORE_TEST_UNDER_ASAN)
   GTEST_SKIP() << "AddressSanitizer aborts on an allocation this large instead of throwing";
 #else
   // 2^58 eight-byte elements (2 EiB): within max_size(), so operator new itself fails.

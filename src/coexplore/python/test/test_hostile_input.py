@@ -116,7 +116,8 @@ def test_errors_name_the_argument(seen):
     (True, ["seed: expected an int >= 0, got True (bool)"]),
     (np.True_, ["seed: expected an int >= 0, got True (bool"]),
     (np.arange(3), ["seed: expected an int >= 0, got array([0, 1, 2]) (ndarray)"]),
-    pytest.param(-(10 ** 5000), ["seed: expected an int in [0, 2^64), got an unprintable int"], id="5001-digits"),
+    # "an unprintable int" where Python limits int-to-str digits (the default), digits where it does not
+    pytest.param(-(10 ** 5000), ["seed: expected an int in [0, 2^64), got "], id="5001-digits"),
 ])
 def test_seeds_are_ints_in_range(seed, needles):
     """A seed out of range or of another type is a one-line ValueError naming
@@ -158,3 +159,13 @@ def test_camera_sizes_are_ints():
     world = coexplore.load_world("single_wall")
     raises_one_line(lambda: world.capture(world.human_pose, coexplore.Camera.d455(5.0, 8), extra_downsample=2.0),
                     "capture: extra_downsample: expected an int, got 2.0")
+
+
+class InterruptingIndex:
+    def __index__(self):
+        raise KeyboardInterrupt
+
+
+def test_an_interrupt_in_index_is_not_a_value_error():
+    with pytest.raises(KeyboardInterrupt):
+        coexplore.trial_seed(InterruptingIndex(), 1)
