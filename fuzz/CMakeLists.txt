@@ -29,6 +29,7 @@ if(COEXPLORE_FUZZ)
   set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_library(coexplore_fuzz_readers STATIC targets.cc
     ${src}/base/config_file.cc ${src}/base/parse_util.cc ${src}/base/atomic_file.cc ${src}/base/simd.cc
+    ${src}/base/allocation.cc
     ${src}/sensor/depth_camera.cc ${src}/map/grid_geometry.cc ${src}/map/occupancy_model.cc
     ${src}/io/ply.cc ${src}/io/pcd.cc ${src}/io/depth_png.cc ${src}/io/observation.cc ${src}/io/pose_yaml.cc
     ${src}/io/config.cc ${src}/io/sequence.cc ${src}/io/pose_stream.cc
