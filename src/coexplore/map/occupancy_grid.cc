@@ -24,10 +24,10 @@ OccupancyGrid::OccupancyGrid(const GridGeometry& geometry, const OccupancyModel&
       l_max_(model.l_max()),
       certain_free_(model.certain_free_log_odds()),
       certain_occupied_(model.certain_occupied_log_odds()),
-      log_odds_(filled_vector(geometry.num_cells(), 0.0f, cells_of("log-odds", geometry))),
-      flags_(filled_vector(geometry.num_cells(), uint8_t{0}, cells_of("flags", geometry))),
+      log_odds_(filled_vector(geometry.num_cells(), 0.0f, [&] { return cells_of("log-odds", geometry); })),
+      flags_(filled_vector(geometry.num_cells(), uint8_t{0}, [&] { return cells_of("flags", geometry); })),
       distance_(filled_vector(geometry.num_cells(), std::numeric_limits<float>::infinity(),
-                              cells_of("distances", geometry))),
+                              [&] { return cells_of("distances", geometry); })),
       map_entropy_(static_cast<double>(geometry.num_cells())) {}
 
 void OccupancyGrid::set_log_odds(int64_t i, float l) {

@@ -39,7 +39,8 @@ void ScanOptions::validate() const {
 
 ScanIntegrator::ScanIntegrator(const GridGeometry& geometry)
     // Three bytes past the last cell: the lanes gather four bytes a cell (grid_walk.cc).
-    : mark_(filled_vector(static_cast<size_t>(geometry.num_cells()) + 3, uint8_t{0}, "the scan integrator's cell marks")),
+    : mark_(filled_vector(static_cast<size_t>(geometry.num_cells()) + 3, uint8_t{0},
+                          "the scan integrator's cell marks")),
       dims_(geometry.dims()),
       fresh_(filled_vector(kMaxWalks * max_grid_walk_cells(geometry), int64_t{0},
                            "the scan integrator's walk buffers")) {

@@ -161,7 +161,8 @@ Points::Points(py::handle obj, const char* what) {
     return;
   }
   const auto d = c_array<double>(array_, what);
-  naming_out_of_memory(fmt::format("a float32 copy of {} ({} points)", what, n), [&] { copy_.resize(n); });
+  naming_out_of_memory([&] { return fmt::format("a float32 copy of {} ({} points)", what, n); },
+                       [&] { copy_.resize(n); });
   for (size_t i = 0; i < n; ++i) copy_[i] = Eigen::Vector3d(d.data()[3 * i], d.data()[3 * i + 1], d.data()[3 * i + 2]).cast<float>();
   span_ = copy_;
 }
@@ -266,15 +267,17 @@ std::string to_path(py::handle obj) {
 
 namespace {
 
+// The name of obj's type, for messages.
+std::string type_name(py::handle obj) { return py::str(py::type::of(obj).attr("__name__")).cast<std::string>(); }
+
 // repr(obj) for a message, cut to 60 characters; one that fails (a raising
 // __repr__, an int too long for str) is named by its type.
 std::string shown(py::handle obj) {
-  std::string type = py::str(py::type::of(obj).attr("__name__")).cast<std::string>();
   try {
     std::string r = py::repr(obj).cast<std::string>();
     return r.size() > 60 ? r.substr(0, 57) + "..." : r;
   } catch (const std::exception&) {  // Python's error, or a repr that is no UTF-8 (a lone surrogate)
-    return "an unprintable " + type;
+    return "an unprintable " + type_name(obj);
   }
 }
 
@@ -289,8 +292,7 @@ py::object integer_of(py::handle obj, const char* what, const std::string& expec
     if (!PyErr_ExceptionMatches(PyExc_TypeError)) throw py::error_already_set();
     PyErr_Clear();
   }
-  throw std::invalid_argument(fmt::format("{}: expected {}, got {} ({})", what, expected, shown(obj),
-                                          py::str(py::type::of(obj).attr("__name__")).cast<std::string>()));
+  throw std::invalid_argument(fmt::format("{}: expected {}, got {} ({})", what, expected, shown(obj), type_name(obj)));
 }
 
 }  // namespace

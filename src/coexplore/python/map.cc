@@ -133,7 +133,8 @@ void bind_map(py::module_& m) {
           "state",
           [](const MapData& d) {
             const std::vector<uint8_t> codes = d.locked([&] {
-              std::vector<uint8_t> c = filled_vector(static_cast<size_t>(d.grid().num_cells()), uint8_t{0}, "Map.state()");
+              std::vector<uint8_t> c =
+                  filled_vector(static_cast<size_t>(d.grid().num_cells()), uint8_t{0}, "Map.state()");
               for (int64_t i = 0; i < d.grid().num_cells(); ++i) c[i] = static_cast<uint8_t>(d.grid().state(i));
               return c;
             });

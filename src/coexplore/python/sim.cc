@@ -161,7 +161,8 @@ void bind_sim(py::module_& m) {
              py::object extra_obj) {
             const Eigen::Isometry3d pose = to_pose(pose_obj, "capture: pose");
             const uint64_t seed = to_seed(seed_obj, "capture: seed");
-            const SimulatedCamera cam = sim_camera(camera, noise_stddev, to_int(extra_obj, "capture: extra_downsample"));
+            const int extra = to_int(extra_obj, "capture: extra_downsample");
+            const SimulatedCamera cam = sim_camera(camera, noise_stddev, extra);
             std::vector<Eigen::Vector3f> points;
             {
               py::gil_scoped_release release;

@@ -96,7 +96,8 @@ std::optional<Eigen::Vector2d> DepthCamera::project(const Eigen::Vector3d& p) co
 
 std::vector<Eigen::Vector3f> DepthCamera::unit_rays() const {
   std::vector<Eigen::Vector3f> rays;
-  naming_out_of_memory(pixel_buffers_of(*this), [&] { rays.reserve(static_cast<size_t>(rows()) * cols()); });
+  const auto buffers = [this] { return pixel_buffers_of(*this); };
+  naming_out_of_memory(buffers, [&] { rays.reserve(static_cast<size_t>(rows()) * cols()); });
   for (int v = 0; v < k_.height; v += ds_) {
     for (int u = 0; u < k_.width; u += ds_) {
       rays.push_back(back_project(u, v, 1.0).normalized().cast<float>());
@@ -114,7 +115,8 @@ std::vector<Eigen::Vector3f> DepthCamera::depth_to_points(const DepthImage& imag
                                             image.height, k_.width, k_.height));
   }
   std::vector<Eigen::Vector3f> out;
-  naming_out_of_memory(pixel_buffers_of(*this), [&] { out.reserve(static_cast<size_t>(rows()) * cols()); });
+  const auto buffers = [this] { return pixel_buffers_of(*this); };
+  naming_out_of_memory(buffers, [&] { out.reserve(static_cast<size_t>(rows()) * cols()); });
   const double beyond = max_range_ * 1.01 + 1e-3;
   for (int v = 0; v < k_.height; v += ds_) {
     for (int u = 0; u < k_.width; u += ds_) {
@@ -135,8 +137,8 @@ std::vector<Eigen::Vector3f> DepthCamera::depth_to_points(const DepthImage& imag
 }
 
 DepthImage DepthCamera::points_to_depth(const std::vector<Eigen::Vector3f>& points) const {
-  DepthImage img{k_.width, k_.height,
-                 filled_vector(static_cast<size_t>(k_.width) * k_.height, 0.0f, pixel_buffers_of(*this))};
+  const auto buffers = [this] { return pixel_buffers_of(*this); };
+  DepthImage img{k_.width, k_.height, filled_vector(static_cast<size_t>(k_.width) * k_.height, 0.0f, buffers)};
   for (const auto& pf : points) {
     const Eigen::Vector3d p = pf.cast<double>();
     if (!p.allFinite()) continue;

@@ -101,7 +101,7 @@ void SimulatedCamera::capture(const RayScene& scene, const Eigen::Isometry3d& po
                               std::vector<Eigen::Vector3f>& out, CaptureStats* stats) const {
   thread_local std::vector<float> range;
   thread_local std::vector<Eigen::Vector3f> dirs;
-  naming_out_of_memory(pixel_buffers_of(camera_), [&] {
+  naming_out_of_memory([this] { return pixel_buffers_of(camera_); }, [&] {
     cast(scene, pose, seed, range, dirs);
     out.clear();
     out.reserve(rays_.size());
@@ -139,7 +139,7 @@ DepthImage SimulatedCamera::render_depth(const RayScene& scene, const Eigen::Iso
   std::vector<float> range;
   std::vector<Eigen::Vector3f> dirs;
   const Intrinsics& k = camera_.intrinsics();
-  DepthImage img = naming_out_of_memory(pixel_buffers_of(camera_), [&] {
+  DepthImage img = naming_out_of_memory([this] { return pixel_buffers_of(camera_); }, [&] {
     cast(scene, pose, seed, range, dirs);
     return DepthImage{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height, 0.0f)};
   });
