@@ -247,19 +247,31 @@ template <bool kDistance, bool kSteer>
     // no cell of its ray and may be outside the grid: it reads no mark.
     M miss = before & ~walk::negative(miss_left);
     if constexpr (!kSteer) miss &= ~walk::negative(l.lx | l.ly | l.lz);
-    for (unsigned f = fresh_bits(out.mark, l.idx, miss, out.touched); f != 0; f &= f - 1) {
-      const int k = __builtin_ctz(f);
-      fresh[k][n_fresh[k]++] = walk::get_lane(l.idx, k);
+    // The lanes are read through memory only when a cell needs it: a lane
+    // read by a variable index would keep the vector in memory every step.
+    if (unsigned f = fresh_bits(out.mark, l.idx, miss, out.touched); f != 0) {
+      int64_t cell[kLanes];
+      store(cell, l.idx);
+      for (; f != 0; f &= f - 1) {
+        const int k = __builtin_ctz(f);
+        fresh[k][n_fresh[k]++] = cell[k];
+      }
     }
     if constexpr (kDistance) {
       // Eq. 1: d_i = min(d_i, res * |offset from the hit cell|). Offsets are
       // exact small integers held in doubles: so is their square. Two lanes
       // in one cell each take the smaller value.
       const F d2 = l.ox * l.ox + l.oy * l.oy + l.oz * l.oz;
-      for (unsigned f = lower_bits(out, l.idx, d2, ~walk::negative(left) & dist); f != 0; f &= f - 1) {
-        const int k = __builtin_ctz(f);
-        float& d = out.distance[walk::get_lane(l.idx, k)];
-        d = std::min(d, out.table[static_cast<int>(walk::get_lane(d2, k))]);
+      if (unsigned f = lower_bits(out, l.idx, d2, ~walk::negative(left) & dist); f != 0) {
+        int64_t cell[kLanes];
+        double sq[kLanes];
+        store(cell, l.idx);
+        store(sq, d2);
+        for (; f != 0; f &= f - 1) {
+          const int k = __builtin_ctz(f);
+          float& d = out.distance[cell[k]];
+          d = std::min(d, out.table[static_cast<int>(sq[k])]);
+        }
       }
     }
     if constexpr (!kSteer) tail |= walk::as_mask(left == 0) & (l.lx | l.ly | l.lz);
