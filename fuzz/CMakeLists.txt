@@ -27,10 +27,11 @@ if(COEXPLORE_FUZZ)
   endif()
   set(src ${PROJECT_SOURCE_DIR}/src/coexplore)
   set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  add_library(coexplore_fuzz_readers STATIC targets.cc
-    ${src}/base/config_file.cc ${src}/base/parse_util.cc ${src}/base/atomic_file.cc ${src}/base/simd.cc
-    ${src}/base/allocation.cc
-    ${src}/sensor/depth_camera.cc ${src}/map/grid_geometry.cc ${src}/map/occupancy_model.cc
+  # base and sensor whole, as every layer above them uses them: a source added
+  # to either is compiled here too. Of map, io and sim only what the readers need.
+  file(GLOB fuzz_whole_layers CONFIGURE_DEPENDS ${src}/base/*.cc ${src}/sensor/*.cc)
+  add_library(coexplore_fuzz_readers STATIC targets.cc ${fuzz_whole_layers}
+    ${src}/map/grid_geometry.cc ${src}/map/occupancy_model.cc
     ${src}/io/ply.cc ${src}/io/pcd.cc ${src}/io/depth_png.cc ${src}/io/observation.cc ${src}/io/pose_yaml.cc
     ${src}/io/config.cc ${src}/io/sequence.cc ${src}/io/pose_stream.cc
     ${src}/sim/world.cc ${src}/sim/mesh_io.cc ${src}/sim/triangle_mesh.cc ${src}/sim/builtin_worlds.cc
