@@ -8,6 +8,8 @@
 # Usage: bash scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Leaks inside third-party libraries we cannot fix (fuzz/lsan.supp says which).
+export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 SECONDS_PER_TARGET=${1:-20}
 JOBS=${FUZZ_JOBS:-$(nproc)}
 TARGETS=(ply pcd depth_png observation pose config world obj depth_list groundtruth camera)

@@ -43,7 +43,7 @@ else
   # (<target>_NOT_BUILT, which always fail: they carry no label).
   select=(-L "^($(IFS='|'; echo "${layers[*]}")|fuzz)\$")
 fi
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp" \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)" --timeout 900 "${select[@]}"
 
 bash scripts/fuzz.sh "${FUZZ_SECONDS:-10}"
