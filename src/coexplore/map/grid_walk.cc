@@ -68,7 +68,9 @@ using F = simd::f64x4;
   const __m128i got =
       _mm256_mask_i64gather_epi32(_mm_setzero_si128(), reinterpret_cast<const int*>(mark), (__m256i)idx, m, 1);
   const __m128i below = _mm_cmplt_epi32(_mm_and_si128(got, _mm_set1_epi32(0xFF)), _mm_set1_epi32(touched));
-  return not_repeats(idx, miss) & static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(below, m))));
+  const auto fresh = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(below, m))));
+  // Most steps find no fresh cell: the repeat test only runs when one does.
+  return fresh == 0 ? 0 : fresh & not_repeats(idx, miss);
 }
 
 [[gnu::always_inline]] inline unsigned lower_bits(const WalkTargets& out, simd::i64x4 idx, simd::f64x4 d2,
@@ -111,14 +113,16 @@ using F = simd::f64x8;
   if (m == 0) return 0;  // behind every hit (eq. 1), say
   // Four bytes at each miss lane's cell (the marks are padded for it): the low one is its mark.
   const __m256i got = _mm512_mask_i64gather_epi32(_mm256_setzero_si256(), m, (__m512i)idx, mark, 1);
+  const __mmask8 fresh =
+      _mm256_mask_cmplt_epi32_mask(m, _mm256_and_si256(got, _mm256_set1_epi32(0xFF)), _mm256_set1_epi32(touched));
+  if (fresh == 0) return 0;  // most steps: the repeat test below only runs when a cell is fresh
   // Not a lane that repeats the miss cell of the lane before it (whose walk's
   // record, applied first, makes its own redundant).
   const __m512i shift = _mm512_setr_epi64(0, 0, 1, 2, 3, 4, 5, 6);
   const __mmask8 repeat = _mm512_mask_cmpeq_epi64_mask(
       static_cast<__mmask8>(_mm512_movepi64_mask(_mm512_maskz_permutexvar_epi64(0xFF, shift, (__m512i)miss)) & 0xFE), (__m512i)idx,
       _mm512_maskz_permutexvar_epi64(0xFF, shift, (__m512i)idx));
-  return _mm256_mask_cmplt_epi32_mask(m & ~repeat, _mm256_and_si256(got, _mm256_set1_epi32(0xFF)),
-                                      _mm256_set1_epi32(touched));
+  return fresh & ~repeat;
 }
 
 [[gnu::always_inline]] inline unsigned lower_bits(const WalkTargets& out, simd::i64x8 idx, simd::f64x8 d2,
