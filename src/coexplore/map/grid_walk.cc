@@ -169,7 +169,7 @@ void run_group(const WalkStart& start, const ScanRays& rays, size_t first, int k
 }  // namespace
 
 WalkStart::WalkStart(const GridGeometry& g, const Eigen::Vector3d& s)
-    : start(s), cell(g.cell_of(s)), idx(g.linear(cell)), res(g.resolution()) {
+    : start(s), cell(g.cell_of(s)), idx(g.linear(cell)), cells(g.num_cells()), res(g.resolution()) {
   const auto strides = g.strides();
   for (int a = 0; a < 3; ++a) {
     up[a] = g.min()[a] + (cell[a] + 1) * res - s[a];

@@ -67,6 +67,7 @@ struct WalkStart {
   Eigen::Vector3d start;
   CellIndex cell;
   int64_t idx;
+  int64_t cells;  // the grid's cell count
   double res;
   double up[3], down[3];  // the faces' coordinates minus the start's, as begin_voxel_walk computes them
   int64_t stride[3];

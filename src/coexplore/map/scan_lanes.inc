@@ -84,6 +84,13 @@ struct Cells {
 // Per lane m ? a : b, for integer lanes.
 [[gnu::always_inline]] inline M pick(M m, M a, M b) { return m ? a : b; }
 
+// Per lane v, or cap where v is negative or above it (an unsigned minimum).
+[[gnu::always_inline]] inline M clamp_index(M v, int64_t cap) {
+  using U = std::conditional_t<kLanes == 1, uint64_t, uint64_t __attribute__((vector_size(8 * kLanes)))>;
+  const U u = (U)v, c = U{} + static_cast<uint64_t>(cap);
+  return (M)(u < c ? u : c);
+}
+
 // Pass 1 for points [k0, k0 + kLanes): the integrator's rules, every branch
 // computed in every lane and the lane's own chosen. Returns the lanes' number
 // of no-returns.
@@ -209,13 +216,21 @@ template <bool kDistance>
 // the step count n <= L_k; a lane that has ended steps on with the others but
 // touches no memory.
 //
-// kSteer is the walk of voxel_walk.h. Without it an axis counts its
-// crossings but goes on after its last, which saves the per-step test:
-// before that it makes the steered walk's choices (its time is the same, and
-// an axis the steered walk has stopped is not chosen), and if it ever chose
-// such an axis it ends with too many crossings on it and too few on another.
-// So a lane whose counts do not end at zero is run again steered; nothing it
-// recorded is kept. Eq. 1 lowers distances as it goes, so it walks steered.
+// kSteer is the walk of voxel_walk.h. Without it an axis goes on after its
+// last crossing, which saves the per-step test: before that it makes the
+// steered walk's choices (its time is the same, and an axis the steered walk
+// has stopped is not chosen), and if it ever chose such an axis it has too
+// many crossings on it for good, so its last cell is not its end cell. Its x
+// crossings are counted: with them ending at zero, the last cell's index is
+// the end cell's only if the y and z crossings are right too (an axis with
+// none to make never crosses, and a y crossing traded for a z one moves the
+// index by nx - nx ny or its negative). If a lane's last cell or x count is
+// wrong, every lane runs again steered, one at a time, and nothing the lanes
+// recorded is kept: the lane after a lane gone astray may have skipped a cell
+// it took for a repeat of that lane's. Until it ends, a lane gone astray may
+// leave the grid, so its index is clamped for the marks. (Few walks go
+// astray: none in the bench frame or a 100 s trial.) Eq. 1 lowers distances
+// as it goes, so it walks steered.
 template <bool kDistance, bool kSteer>
 [[gnu::always_inline]] inline unsigned run_lanes(const WalkStart& s, const ScanRays& rays, size_t first,
                                                  const WalkTargets& out, int64_t* const* fresh, size_t* count) {
@@ -233,7 +248,14 @@ template <bool kDistance, bool kSteer>
   [[maybe_unused]] const F t_hit = lanes_of<F>([&](size_t k) { return rays.t_hit[first + k]; });
   const F inf = walk::splat<F>(std::numeric_limits<double>::infinity());
   M before = ~M{};  // kHitAndDistance: still before the hit
-  M tail = M{};     // !kSteer: the lanes' counts at their last cell (all 0 unless astray)
+  // !kSteer: each lane's end cell, and its index and x count at its last cell.
+  [[maybe_unused]] M end_idx{}, last_idx{}, last_lx{};
+  if constexpr (!kSteer) {
+    end_idx = lanes_of<M>([&](size_t k) {
+      return rays.last[0][first + k] * s.stride[0] + rays.last[1][first + k] * s.stride[1] +
+             rays.last[2][first + k] * s.stride[2];
+    });
+  }
   // Cells left after this one (< 0: ended), and the same less one for a
   // kClear walk, whose last cell is no miss: a cell is a miss where >= 0.
   M left = last_n, miss_left = last_n + clear;
@@ -243,13 +265,11 @@ template <bool kDistance, bool kSteer>
     // Before the hit: up to the hit cell, or the hit point's fraction should
     // rounding step past it; once ended it stays ended.
     if constexpr (kDistance) before &= ~dist | (walk::as_mask(l.idx != hit) & walk::lt(l.t_enter, t_hit));
-    // A lane gone astray (an axis crossed past its last: its count < 0) is in
-    // no cell of its ray and may be outside the grid: it reads no mark.
-    M miss = before & ~walk::negative(miss_left);
-    if constexpr (!kSteer) miss &= ~walk::negative(l.lx | l.ly | l.lz);
+    const M miss = before & ~walk::negative(miss_left);
     // The lanes are read through memory only when a cell needs it: a lane
     // read by a variable index would keep the vector in memory every step.
-    if (unsigned f = fresh_bits(out.mark, l.idx, miss, out.touched); f != 0) {
+    const M at = kSteer ? l.idx : clamp_index(l.idx, s.cells - 1);
+    if (unsigned f = fresh_bits(out.mark, at, miss, out.touched); f != 0) {
       int64_t cell[kLanes];
       store(cell, l.idx);
       for (; f != 0; f &= f - 1) {
@@ -274,7 +294,11 @@ template <bool kDistance, bool kSteer>
         }
       }
     }
-    if constexpr (!kSteer) tail |= walk::as_mask(left == 0) & (l.lx | l.ly | l.lz);
+    if constexpr (!kSteer) {
+      const M at_end = walk::as_mask(left == 0);
+      last_idx = pick(at_end, l.idx, last_idx);
+      last_lx = pick(at_end, l.lx, last_lx);
+    }
     if (n == steps) break;
     if constexpr (kSteer) {
       walk::step</*kSteer=*/true, kDistance>(l, c, inf);
@@ -282,14 +306,14 @@ template <bool kDistance, bool kSteer>
       l.tx = walk::select<F>(c.ax, l.tx + l.dtx, l.tx);
       l.ty = walk::select<F>(c.ay, l.ty + l.dty, l.ty);
       l.tz = walk::select<F>(c.az, l.tz + l.dtz, l.tz);
-      l.lx += c.ax, l.ly += c.ay, l.lz += c.az;
+      l.lx += c.ax;
       l.idx += c.ax ? l.dix : (c.ay ? l.diy : l.diz);  // exactly one axis crosses
     }
   }
   unsigned again = 0;
-  for (int k = 0; k < kLanes; ++k) {
-    count[k] = n_fresh[k];
-    again |= unsigned(walk::get_lane(tail, k) != 0) << k;
+  for (int k = 0; k < kLanes; ++k) count[k] = n_fresh[k];
+  if constexpr (!kSteer) {
+    if (any_lane(walk::as_mask(last_idx != end_idx) | walk::as_mask(last_lx != 0))) again = (1u << kLanes) - 1;
   }
   return again;
 }
