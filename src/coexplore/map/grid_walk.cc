@@ -162,7 +162,11 @@ void run_group(const WalkStart& start, const ScanRays& rays, size_t first, int k
   for (int j = k; j < k + kWidth; ++j) distance |= rays.kind[first + j] == RayKind::kHitAndDistance;
   for (unsigned a = run(distance); a != 0; a &= a - 1) {
     const int j = k + __builtin_ctz(a);
-    one_lane::run_lanes<false, true>(start, rays, first + j, out, &out.fresh[j], &fresh_count[j]);
+    if (rays.kind[first + j] == RayKind::kHitAndDistance) {
+      one_lane::run_lanes<true, true>(start, rays, first + j, out, &out.fresh[j], &fresh_count[j]);
+    } else {
+      one_lane::run_lanes<false, true>(start, rays, first + j, out, &out.fresh[j], &fresh_count[j]);
+    }
   }
 }
 

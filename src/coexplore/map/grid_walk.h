@@ -89,6 +89,14 @@ struct WalkTargets {
   /// Walk k's miss cells whose mark is below `touched`, in walk order; each
   /// holds max_grid_walk_cells entries.
   int64_t* fresh[kMaxWalks] = {};
+  /// Eq. 1 in lanes: the distances a group's walks lowered, with the values
+  /// they replaced, to be put back if a walk went astray; kMaxWalks *
+  /// max_grid_walk_cells entries.
+  struct Lowered {
+    int64_t cell;
+    float distance;
+  };
+  Lowered* undo = nullptr;
 };
 
 /// Most cells one walk in g can yield: each axis steps at most dims - 1 times.

@@ -43,7 +43,9 @@ ScanIntegrator::ScanIntegrator(const GridGeometry& geometry)
                           "the scan integrator's cell marks")),
       dims_(geometry.dims()),
       fresh_(filled_vector(kMaxWalks * max_grid_walk_cells(geometry), int64_t{0},
-                           "the scan integrator's walk buffers")) {
+                           "the scan integrator's walk buffers")),
+      undo_(filled_vector(kMaxWalks * max_grid_walk_cells(geometry), WalkTargets::Lowered{0, 0.0f},
+                          "the scan integrator's walk buffers")) {
   // res * |offset| for every integer offset inside the grid, indexed by the
   // squared offset: the same double sqrt as computing it per cell.
   const Eigen::Vector3d n = geometry.dims().cast<double>();
@@ -85,6 +87,7 @@ class ScanIntegrator::Pass {
     targets_.resolution = g_.resolution();
     const size_t cap = in.fresh_.size() / kMaxWalks;
     for (int k = 0; k < kMaxWalks; ++k) targets_.fresh[k] = in.fresh_.data() + k * cap;
+    targets_.undo = in.undo_.data();
   }
 
   /// Pass 1: every real return marks its cell occupied, before any miss, so

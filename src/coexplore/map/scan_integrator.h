@@ -71,6 +71,7 @@ class ScanIntegrator {
   std::vector<double> t_hit_;
   std::vector<float> dist_table_;   // res * sqrt(k) for squared integer offsets k
   std::vector<int64_t> fresh_;      // a batch's untouched miss cells (run_scan_walks)
+  std::vector<WalkTargets::Lowered> undo_;  // a batch's eq. 1 lowerings (run_scan_walks)
   uint8_t scan_ = 0;
 };
 

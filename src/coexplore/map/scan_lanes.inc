@@ -228,13 +228,15 @@ template <bool kDistance>
 // wrong, every lane runs again steered, one at a time, and nothing the lanes
 // recorded is kept: the lane after a lane gone astray may have skipped a cell
 // it took for a repeat of that lane's. Until it ends, a lane gone astray may
-// leave the grid, so its index is clamped for the marks. (Few walks go
-// astray: none in the bench frame or a 100 s trial.) Eq. 1 lowers distances
-// as it goes, so it walks steered.
+// leave the grid, so its index is clamped for the marks and distances. (Few
+// walks go astray: none in the bench frame or a 100 s trial.) Eq. 1 lowers
+// distances as it goes: each lowering logs the value it replaced, and the
+// log is put back, last first, before the lanes run again. One lane walks
+// eq. 1 steered only.
 template <bool kDistance, bool kSteer>
 [[gnu::always_inline]] inline unsigned run_lanes(const WalkStart& s, const ScanRays& rays, size_t first,
                                                  const WalkTargets& out, int64_t* const* fresh, size_t* count) {
-  static_assert(kSteer || !kDistance);
+  static_assert(kSteer || !kDistance || kLanes > 1);
   walk::Lanes<F> l = build_lanes(s, rays, first);
   const M last_n = l.lx + l.ly + l.lz;
   int64_t steps = 0;
@@ -260,6 +262,7 @@ template <bool kDistance, bool kSteer>
   // kClear walk, whose last cell is no miss: a cell is a miss where >= 0.
   M left = last_n, miss_left = last_n + clear;
   size_t n_fresh[kLanes] = {};
+  [[maybe_unused]] size_t undone = 0;  // !kSteer: eq. 1's log (out.undo) holds this many
   for (int64_t n = 0;; ++n, left -= 1, miss_left -= 1) {
     const walk::Crossing<F> c = walk::next_crossing(l);
     // Before the hit: up to the hit cell, or the hit point's fraction should
@@ -280,17 +283,20 @@ template <bool kDistance, bool kSteer>
     if constexpr (kDistance) {
       // Eq. 1: d_i = min(d_i, res * |offset from the hit cell|). Offsets are
       // exact small integers held in doubles: so is their square. Two lanes
-      // in one cell each take the smaller value.
+      // in one cell each take the smaller value. Unsteered, the value it
+      // replaces is logged, for a lane that goes astray.
       const F d2 = l.ox * l.ox + l.oy * l.oy + l.oz * l.oz;
-      if (unsigned f = lower_bits(out, l.idx, d2, ~walk::negative(left) & dist); f != 0) {
+      if (unsigned f = lower_bits(out, at, d2, ~walk::negative(left) & dist); f != 0) {
         int64_t cell[kLanes];
         double sq[kLanes];
-        store(cell, l.idx);
+        store(cell, at);
         store(sq, d2);
         for (; f != 0; f &= f - 1) {
           const int k = __builtin_ctz(f);
           float& d = out.distance[cell[k]];
-          d = std::min(d, out.table[static_cast<int>(sq[k])]);
+          if constexpr (!kSteer) out.undo[undone++] = {cell[k], d};
+          // The table's entry, computed as the table does (an astray offset can lie beyond it).
+          d = std::min(d, static_cast<float>(out.resolution * std::sqrt(sq[k])));
         }
       }
     }
@@ -308,12 +314,27 @@ template <bool kDistance, bool kSteer>
       l.tz = walk::select<F>(c.az, l.tz + l.dtz, l.tz);
       l.lx += c.ax;
       l.idx += c.ax ? l.dix : (c.ay ? l.diy : l.diz);  // exactly one axis crosses
+      if constexpr (kDistance) {
+        l.ox += walk::select<F>(c.ax, l.sx, F{});
+        l.oy += walk::select<F>(c.ay, l.sy, F{});
+        l.oz += walk::select<F>(c.az, l.sz, F{});
+        l.t_enter = c.t;
+      }
     }
   }
   unsigned again = 0;
   for (int k = 0; k < kLanes; ++k) count[k] = n_fresh[k];
   if constexpr (!kSteer) {
-    if (any_lane(walk::as_mask(last_idx != end_idx) | walk::as_mask(last_lx != 0))) again = (1u << kLanes) - 1;
+    if (any_lane(walk::as_mask(last_idx != end_idx) | walk::as_mask(last_lx != 0))) {
+      again = (1u << kLanes) - 1;
+      // Eq. 1's lowerings undone, last first: the cells hold what they held before.
+      if constexpr (kDistance) {
+        while (undone > 0) {
+          --undone;
+          out.distance[out.undo[undone].cell] = out.undo[undone].distance;
+        }
+      }
+    }
   }
   return again;
 }
@@ -323,7 +344,7 @@ template <bool kDistance, bool kSteer>
 template <bool kDistance>
 unsigned run(const WalkStart& s, const ScanRays& rays, size_t first, const WalkTargets& out, int64_t* const* fresh,
              size_t* count) {
-  return run_lanes<kDistance, kDistance>(s, rays, first, out, fresh, count);
+  return run_lanes<kDistance, false>(s, rays, first, out, fresh, count);
 }
 
 // Pass 1 for points [0, n), n a multiple of kLanes.

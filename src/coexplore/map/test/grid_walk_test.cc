@@ -240,6 +240,8 @@ TEST(GridWalk, WalksRecordTheirMissCellsAndLowerDistances) {
       out.table = table.data();
       out.resolution = g.resolution();
       for (int k = 0; k < kMaxWalks; ++k) out.fresh[k] = fresh.data() + k * cap;
+      std::vector<WalkTargets::Lowered> undo(kMaxWalks * cap);
+      out.undo = undo.data();
       const WalkStart start(g, s.origin);
       // Runs of consecutive fast rays, of every length up to kMaxWalks.
       for (size_t i = 0; i < fast.size();) {

@@ -203,6 +203,10 @@ void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_pe
       opt.max_range = make.uniform(0.5, 2.0) * g.resolution() * 8;
       opt.update_distance = make.pick(3) != 0;
       opt.distance_max = make.uniform(0.3, 3.0) * opt.max_range;
+      // Or a whole number of face or cube diagonals: from an origin on a cell
+      // corner, eq. 1 extends the rays through grid vertices to grid vertices,
+      // where an unsteered lane can go astray after lowering distances.
+      if (make.pick(3) == 0) opt.distance_max = g.resolution() * (1 + make.pick(6)) * std::sqrt(2.0 + make.pick(2));
       if (g.is_planar()) o.z() = g.min().z() + 0.5 * g.resolution();
       // Fans: four frames from each pose, the last one the third again (a revisit).
       const bool again = fans && s % 4 == 3;
