@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -183,8 +184,20 @@ void ScanIntegrator::Pass::mark_hits(std::span<const Eigen::Vector3f> points) {
 // the run, so every miss lands in the same order as one ray after the other
 // (the entropy sums see the same sequence).
 void ScanIntegrator::Pass::clear_rays(size_t n) {
+  static_assert(kMaxWalks == 8, "a run of fast walks is read as one 8-byte word");
   size_t first = 0;  // the run of fast walks [first, k)
   for (size_t k = 0; k < n; ++k) {
+    // Most runs are eight fast walks (fast implies a finite point): one word's test.
+    if (k == first && k + kMaxWalks <= n) {
+      uint64_t word;
+      std::memcpy(&word, in_.fast_.data() + k, sizeof word);
+      if (word == 0x0101010101010101ull) {
+        run_walks(k, kMaxWalks);
+        k += kMaxWalks - 1;
+        first = k + 1;
+        continue;
+      }
+    }
     if (in_.kind_[k] != RayKind::kSkipped && in_.fast_[k]) {
       if (k + 1 - first == kMaxWalks) {
         run_walks(first, kMaxWalks);
@@ -242,7 +255,11 @@ void ScanIntegrator::Pass::run_walks(size_t first, size_t n) {
   if (n == 0) return;
   size_t count[kMaxWalks];
   run_scan_walks(start_, rays_, first, static_cast<int>(n), targets_, count);
-  for (size_t k = 0; k < n; ++k) {
+  // The walks with records, found without a branch per walk: most have none.
+  unsigned recorded = 0;
+  for (size_t k = 0; k < n; ++k) recorded |= unsigned(count[k] != 0) << k;
+  for (; recorded != 0; recorded &= recorded - 1) {
+    const int k = __builtin_ctz(recorded);
     for (size_t i = 0; i < count[k]; ++i) miss(targets_.fresh[k][i]);
   }
 }
