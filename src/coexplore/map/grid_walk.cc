@@ -154,7 +154,8 @@ void run_one(const WalkStart& start, const ScanRays& rays, size_t k, const WalkT
 }
 
 // Runs walks k .. k + width - 1 with run(distance), one lane build's run<>,
-// then again steered, one at a time, those that went astray.
+// then again steered, one at a time, those it returns: all of them when one
+// went astray (see run_lanes in scan_lanes.inc).
 template <int kWidth, class Run>
 void run_group(const WalkStart& start, const ScanRays& rays, size_t first, int k, const WalkTargets& out,
                size_t* fresh_count, Run run) {

@@ -2,9 +2,11 @@
 // The scan integrator's per-ray work in lanes (AVX-512's eight or AVX2's four
 // where the CPU has them, base/simd.h; bit for bit as one at a time). Pass 1 sorts the points
 // into hits and clearing rays and finds each ray's walk; pass 2 runs the
-// walks. A walk is a segment whose two ends lie inside the grid, steered to
-// the end cell (voxel_walk.h), so that the last cell is floor(end) and every
-// cell lies between the two end cells: no clipping and no bounds checks. Each
+// walks. A walk is a segment whose two ends lie inside the grid, ending in
+// the end cell (voxel_walk.h: steered, or in lanes unsteered and checked at
+// its last cell), so that the last cell is floor(end) and every cell lies
+// between the two end cells: no clipping, and the one bounds check is a
+// clamp of a lane gone astray, which runs again steered. Each
 // cell is dealt with as the walk reaches it: eq. 1's distance is lowered in
 // place, and a miss cell that this scan has not touched yet is recorded for
 // the integrator, which applies the records in ray order.
@@ -91,7 +93,7 @@ struct WalkTargets {
   int64_t* fresh[kMaxWalks] = {};
   /// Eq. 1 in lanes: the distances a group's walks lowered, with the values
   /// they replaced, to be put back if a walk went astray; kMaxWalks *
-  /// max_grid_walk_cells entries.
+  /// max_grid_walk_cells entries (required with eq. 1).
   struct Lowered {
     int64_t cell;
     float distance;
@@ -105,7 +107,8 @@ inline size_t max_grid_walk_cells(const GridGeometry& g) { return size_t(g.dims(
 /// Runs the walks of rays first .. first + n - 1 (n <= kMaxWalks, all fast)
 /// into `out`: walk k's records go to out.fresh[k], fresh_count[k] of them.
 /// Each is bit for bit begin_voxel_walk's walk from the start to its end,
-/// steered to its last cell, eq. 1's offsets from its hit cell.
+/// steered to its last cell (rays.last, taken as given), eq. 1's offsets from
+/// its hit cell. `out` needs every field (`undo` for eq. 1 in lanes).
 void run_scan_walks(const WalkStart& start, const ScanRays& rays, size_t first, int n, const WalkTargets& out,
                     size_t* fresh_count);
 

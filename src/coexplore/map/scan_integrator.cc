@@ -46,7 +46,7 @@ ScanIntegrator::ScanIntegrator(const GridGeometry& geometry)
       fresh_(filled_vector(kMaxWalks * max_grid_walk_cells(geometry), int64_t{0},
                            "the scan integrator's walk buffers")),
       undo_(filled_vector(kMaxWalks * max_grid_walk_cells(geometry), WalkTargets::Lowered{0, 0.0f},
-                          "the scan integrator's walk buffers")) {
+                          "the scan integrator's undo log of eq. 1")) {
   // res * |offset| for every integer offset inside the grid, indexed by the
   // squared offset: the same double sqrt as computing it per cell.
   const Eigen::Vector3d n = geometry.dims().cast<double>();

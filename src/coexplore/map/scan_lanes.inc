@@ -220,11 +220,13 @@ template <bool kDistance>
 // last crossing, which saves the per-step test: before that it makes the
 // steered walk's choices (its time is the same, and an axis the steered walk
 // has stopped is not chosen), and if it ever chose such an axis it has too
-// many crossings on it for good, so its last cell is not its end cell. Its x
-// crossings are counted: with them ending at zero, the last cell's index is
-// the end cell's only if the y and z crossings are right too (an axis with
-// none to make never crosses, and a y crossing traded for a z one moves the
-// index by nx - nx ny or its negative). If a lane's last cell or x count is
+// many crossings on it for good, so its last cell is not its end cell. A
+// linear index names one cell inside the grid, but a lane gone astray may
+// have left it: its x crossings are counted too, and with them right, a y
+// crossing traded for a z one moves the index by +-nx +- nx ny, never 0 (an
+// axis with none to make never crosses, so both have some and ny > 1). Only
+// a walk steered to a cell its end is not in gets past the index with its x
+// count wrong (a test builds one). If a lane's last cell or x count is
 // wrong, every lane runs again steered, one at a time, and nothing the lanes
 // recorded is kept: the lane after a lane gone astray may have skipped a cell
 // it took for a repeat of that lane's. Until it ends, a lane gone astray may
@@ -232,7 +234,8 @@ template <bool kDistance>
 // walks go astray: none in the bench frame or a 100 s trial.) Eq. 1 lowers
 // distances as it goes: each lowering logs the value it replaced, and the
 // log is put back, last first, before the lanes run again. One lane walks
-// eq. 1 steered only.
+// eq. 1 steered only: its lower_bits reads the distance table, which a stray
+// offset could overrun.
 template <bool kDistance, bool kSteer>
 [[gnu::always_inline]] inline unsigned run_lanes(const WalkStart& s, const ScanRays& rays, size_t first,
                                                  const WalkTargets& out, int64_t* const* fresh, size_t* count) {

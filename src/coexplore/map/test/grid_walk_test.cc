@@ -288,5 +288,54 @@ TEST(GridWalk, WalksRecordTheirMissCellsAndLowerDistances) {
   }
 }
 
+// A walk steered to a cell its end point is not in (run_scan_walks takes
+// the last cell as given): unsteered it makes x crossings the steered walk
+// does not, leaves the grid and comes back to the last cell's index, so only
+// its x count shows that it went astray; then the walks run again steered,
+// one at a time, and each records every cell of the steered walk.
+TEST(GridWalk, AStrayWalkEndingOnItsLastCellsIndexRunsAgain) {
+  const GridGeometry g({0, 0, 0}, {2, 4, 2}, 1.0);  // 2 x 4 x 2 cells: strides 1, 2, 8
+  const Eigen::Vector3d o(1.5, 0.5, 0.5), e = o + Eigen::Vector3d(-1.2, 0.04, 0.8);
+  const CellIndex last(0, 3, 1);  // steered: one x crossing, three in y, one in z
+  Rays rays(kMaxWalks);
+  for (size_t k = 0; k < kMaxWalks; ++k) {
+    rays.kind[k] = RayKind::kHit;
+    rays.fast[k] = 1;
+    rays.hit[k] = g.linear(last);
+    for (int a = 0; a < 3; ++a) {
+      rays.end[a][k] = e[a];
+      rays.last[a][k] = last[a];
+      rays.hit_cell[a][k] = last[a];
+    }
+  }
+  const std::vector<int64_t> m = miss_cells(reference_walk(g, o, e, last, last), RayKind::kHit, -1, 0.0);
+  ASSERT_EQ(m, (std::vector<int64_t>{1, 0, 8, 10, 12, 14}));  // unsteered: 1, 0, 8, 7, 15, 14
+  const size_t cap = max_grid_walk_cells(g);
+  std::vector<uint8_t> mark(g.num_cells() + 3, 0);
+  std::vector<float> dist(g.num_cells(), std::numeric_limits<float>::infinity());
+  std::vector<float> table(static_cast<size_t>(g.dims().cast<double>().squaredNorm()) + 1);
+  for (size_t k = 0; k < table.size(); ++k) table[k] = static_cast<float>(g.resolution() * std::sqrt(double(k)));
+  std::vector<int64_t> fresh(kMaxWalks * cap);
+  std::vector<WalkTargets::Lowered> undo(kMaxWalks * cap);
+  WalkTargets out;
+  out.mark = mark.data();
+  out.touched = 2;
+  out.distance = dist.data();
+  out.table = table.data();
+  out.resolution = g.resolution();
+  out.undo = undo.data();
+  for (int k = 0; k < kMaxWalks; ++k) out.fresh[k] = fresh.data() + k * cap;
+  for_each_build([&](int build) {
+    for (int n : {1, 4, 8}) {
+      size_t count[kMaxWalks];
+      run_scan_walks(WalkStart(g, o), rays.view(), 0, n, out, count);
+      for (int j = 0; j < n; ++j) {
+        EXPECT_EQ(std::vector<int64_t>(out.fresh[j], out.fresh[j] + count[j]), m)
+            << "build " << build << ", " << n << " walks, walk " << j;
+      }
+    }
+  });
+}
+
 }  // namespace
 }  // namespace coexplore

@@ -261,6 +261,47 @@ TEST(ScanIntegratorEquality, CameraFrames) {
   run_equality(GridGeometry({-2.9, -2.05, -1.1}, {3.1, 2.3, 1.7}, 0.3), 6, 160, 0, true);
 }
 
+// Walks that go astray, built so that they do whatever the random scans
+// hold: from an origin on a grid vertex, rays to vertices tie at their last
+// crossings, where an unsteered lane chooses a finished axis. (2, -2, 0)
+// strays with its index and x count wrong, (0, 2, -2) with its index only;
+// with eq. 1 and d_max = 2 sqrt 2 the extension ends on (4, -4, 0), and the
+// stray lane lowers a cell off its ray before its check (an undo). Eight of
+// each fill the lanes of every build; the scans repeat, so later ones find
+// their cells touched and lowered.
+TEST(ScanIntegratorEquality, StrayWalks) {
+  const GridGeometry g({-6, -6, -6}, {6, 6, 6}, 1.0);
+  const Eigen::Vector3d o(0, 0, 0);
+  Points pts;
+  for (const auto& p : {Eigen::Vector3f(2, -2, 0), Eigen::Vector3f(0, 2, -2), Eigen::Vector3f(-2, 0, 2)}) {
+    pts.insert(pts.end(), 8, p);
+  }
+  const bool default_avx2 = simd::set_avx2(true), default_avx512 = simd::set_avx512(true);
+  for (int build = 0; build < 3; ++build) {
+    simd::set_avx512(build == 0);
+    simd::set_avx2(build < 2);
+    if ((build == 0 && !simd::use_avx512()) || (build == 1 && !simd::use_avx2())) continue;
+    OccupancyGrid fast(g), ref(g);
+    ScanIntegrator integ(g);
+    testing::LegacyScanIntegrator legacy(g);
+    for (int s = 0; s < 4; ++s) {
+      ScanOptions opt;
+      opt.max_range = 8.0;
+      opt.update_distance = s % 2 == 1;
+      opt.distance_max = 2.0 * std::sqrt(2.0);
+      const ScanReport a = integ.integrate(fast, o, pts, opt);
+      const ScanReport b = legacy.integrate(ref, o, pts, opt);
+      const std::string where = "build " + std::to_string(build) + " scan " + std::to_string(s);
+      ASSERT_EQ(a.cells_missed, b.cells_missed) << where;
+      ASSERT_EQ(a.cells_hit, b.cells_hit) << where;
+      ASSERT_EQ(bits(fast.map_entropy_bits()), bits(ref.map_entropy_bits())) << where;
+      expect_same_maps(fast, ref, where);
+    }
+  }
+  simd::set_avx2(default_avx2);
+  simd::set_avx512(default_avx512);
+}
+
 TEST(ScanIntegratorEquality, PlanarGrid) {
   run_equality(GridGeometry::Planar({-3, -3}, {3, 3}, 0.25), 4, 400, 400);
 }
