@@ -12,25 +12,11 @@
 #include <vector>
 
 #include "coexplore/base/simd.h"
+#include "coexplore/map/test/lane_builds.h"
 #include "coexplore/map/voxel_traversal.h"
 
 namespace coexplore {
 namespace {
-
-// Runs f() once per lane build this CPU has: AVX-512, AVX2, one lane.
-template <class F>
-void for_each_build(F f) {
-  const bool avx2 = simd::set_avx2(true), avx512 = simd::set_avx512(true);
-  for (int build = 0; build < 3; ++build) {
-    simd::set_avx512(build == 0);
-    simd::set_avx2(build < 2);
-    if (build == 0 && !simd::use_avx512()) continue;
-    if (build == 1 && !simd::use_avx2()) continue;
-    f(build);
-  }
-  simd::set_avx2(avx2);
-  simd::set_avx512(avx512);
-}
 
 // The arrays of find_rays for n points.
 struct Rays {
@@ -91,7 +77,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 TEST(GridWalk, FindRaysFollowsTheIntegratorsRules) {
   const GridGeometry g({-3, -2, -1}, {3, 2.5, 1.6}, 0.25);
   int checked = 0, cut = 0, clipped = 0;
-  for_each_build([&](int build) {
+  testing::for_each_build([&](int build) {
     for (int trial = 0; trial < 12; ++trial) {
       RaySetup s;
       s.origin = trial == 5 ? Eigen::Vector3d(3.4, 0.1, 0.2) : Eigen::Vector3d(0.3 * trial - 1.6, 0.11 * trial, 0.05);
@@ -203,6 +189,36 @@ std::vector<int64_t> miss_cells(const std::vector<Cell>& cells, RayKind kind, in
   return m;
 }
 
+// run_scan_walks' targets on grid g, and the buffers they point into: no
+// cell touched yet (marks 0, this scan's at 2), every distance infinite.
+struct Targets {
+  explicit Targets(const GridGeometry& g)
+      : cap(max_grid_walk_cells(g)),
+        mark(g.num_cells() + 3, 0),
+        dist(g.num_cells(), std::numeric_limits<float>::infinity()),
+        table(static_cast<size_t>(g.dims().cast<double>().squaredNorm()) + 1),
+        fresh(kMaxWalks * cap),
+        undo(kMaxWalks * cap) {
+    for (size_t k = 0; k < table.size(); ++k) table[k] = static_cast<float>(g.resolution() * std::sqrt(double(k)));
+    out.mark = mark.data();
+    out.touched = 2;
+    out.distance = dist.data();
+    out.table = table.data();
+    out.resolution = g.resolution();
+    out.undo = undo.data();
+    for (int k = 0; k < kMaxWalks; ++k) out.fresh[k] = fresh.data() + k * cap;
+  }
+  Targets(const Targets&) = delete;  // `out` points into this object's buffers
+  Targets& operator=(const Targets&) = delete;
+
+  size_t cap;
+  std::vector<uint8_t> mark;
+  std::vector<float> dist, table;
+  std::vector<int64_t> fresh;
+  std::vector<WalkTargets::Lowered> undo;
+  WalkTargets out;
+};
+
 // With no cell touched yet, walk k records its miss cells in walk order, but
 // for those walk k - 1 has at the same step (then its record comes first);
 // eq. 1 lowers every cell of the extended walks to the smallest offset. The
@@ -210,11 +226,8 @@ std::vector<int64_t> miss_cells(const std::vector<Cell>& cells, RayKind kind, in
 // go astray and must run again steered.
 TEST(GridWalk, WalksRecordTheirMissCellsAndLowerDistances) {
   const GridGeometry g({-3, -2, -1}, {3, 2.5, 1.6}, 0.25);
-  const size_t cap = max_grid_walk_cells(g);
-  std::vector<float> table(static_cast<size_t>(g.dims().cast<double>().squaredNorm()) + 1);
-  for (size_t k = 0; k < table.size(); ++k) table[k] = static_cast<float>(g.resolution() * std::sqrt(double(k)));
   int64_t walks = 0, recorded = 0, dropped = 0;
-  for_each_build([&](int) {
+  testing::for_each_build([&](int) {
     for (int trial = 0; trial < 10; ++trial) {
       RaySetup s;
       // Every other origin on a cell corner: with the corner ends, rays through grid vertices.
@@ -229,19 +242,11 @@ TEST(GridWalk, WalksRecordTheirMissCellsAndLowerDistances) {
       std::vector<size_t> fast;
       for (size_t k = 0; k < pts.size(); ++k)
         if (rays.kind[k] != RayKind::kSkipped && rays.fast[k]) fast.push_back(k);
-      std::vector<uint8_t> mark(g.num_cells() + 3, 0);
-      std::vector<float> dist(g.num_cells(), std::numeric_limits<float>::infinity());
+      Targets t(g);
+      const WalkTargets& out = t.out;
+      const std::vector<float>& dist = t.dist;
+      const std::vector<float>& table = t.table;
       std::vector<float> ref_dist = dist;
-      std::vector<int64_t> fresh(kMaxWalks * cap);
-      WalkTargets out;
-      out.mark = mark.data();
-      out.touched = 2;
-      out.distance = dist.data();
-      out.table = table.data();
-      out.resolution = g.resolution();
-      for (int k = 0; k < kMaxWalks; ++k) out.fresh[k] = fresh.data() + k * cap;
-      std::vector<WalkTargets::Lowered> undo(kMaxWalks * cap);
-      out.undo = undo.data();
       const WalkStart start(g, s.origin);
       // Runs of consecutive fast rays, of every length up to kMaxWalks.
       for (size_t i = 0; i < fast.size();) {
@@ -310,22 +315,9 @@ TEST(GridWalk, AStrayWalkEndingOnItsLastCellsIndexRunsAgain) {
   }
   const std::vector<int64_t> m = miss_cells(reference_walk(g, o, e, last, last), RayKind::kHit, -1, 0.0);
   ASSERT_EQ(m, (std::vector<int64_t>{1, 0, 8, 10, 12, 14}));  // unsteered: 1, 0, 8, 7, 15, 14
-  const size_t cap = max_grid_walk_cells(g);
-  std::vector<uint8_t> mark(g.num_cells() + 3, 0);
-  std::vector<float> dist(g.num_cells(), std::numeric_limits<float>::infinity());
-  std::vector<float> table(static_cast<size_t>(g.dims().cast<double>().squaredNorm()) + 1);
-  for (size_t k = 0; k < table.size(); ++k) table[k] = static_cast<float>(g.resolution() * std::sqrt(double(k)));
-  std::vector<int64_t> fresh(kMaxWalks * cap);
-  std::vector<WalkTargets::Lowered> undo(kMaxWalks * cap);
-  WalkTargets out;
-  out.mark = mark.data();
-  out.touched = 2;
-  out.distance = dist.data();
-  out.table = table.data();
-  out.resolution = g.resolution();
-  out.undo = undo.data();
-  for (int k = 0; k < kMaxWalks; ++k) out.fresh[k] = fresh.data() + k * cap;
-  for_each_build([&](int build) {
+  Targets t(g);
+  const WalkTargets& out = t.out;
+  testing::for_each_build([&](int build) {
     for (int n : {1, 4, 8}) {
       size_t count[kMaxWalks];
       run_scan_walks(WalkStart(g, o), rays.view(), 0, n, out, count);

@@ -15,6 +15,7 @@
 
 #include "coexplore/base/simd.h"
 #include "coexplore/map/scan_integrator.h"
+#include "coexplore/map/test/lane_builds.h"
 #include "coexplore/map/test/legacy_scan_integrator.h"
 
 namespace coexplore {
@@ -179,12 +180,7 @@ void expect_same_maps(const OccupancyGrid& a, const OccupancyGrid& b, const std:
 // and the distances their minima), on grids whose box is and is not aligned
 // with the resolution, in 3D and 2D, with and without eq. 1, on every build.
 void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_per_scan, bool fans = false) {
-  const bool default_avx2 = simd::set_avx2(true), default_avx512 = simd::set_avx512(true);
-  // Every lane build this CPU has: AVX-512, AVX2, one lane.
-  for (int build = 0; build < 3; ++build) {
-    simd::set_avx512(build == 0);
-    simd::set_avx2(build < 2);
-    if ((build == 0 && !simd::use_avx512()) || (build == 1 && !simd::use_avx2())) continue;
+  testing::for_each_build([&](int build) {
     OccupancyGrid fast(g), ref(g);
     for (int64_t i = 0; i < g.num_cells(); i += 3) {  // ROI cells, so the ROI sum is exercised
       fast.set_roi(i, true);
@@ -240,9 +236,7 @@ void run_equality(const GridGeometry& g, uint64_t seed, int scans, int points_pe
     int64_t at_free_clamp = 0;
     for (int64_t i = 0; i < g.num_cells(); ++i) at_free_clamp += fast.at_free_clamp(i);
     EXPECT_GT(at_free_clamp, 5);
-  }
-  simd::set_avx2(default_avx2);
-  simd::set_avx512(default_avx512);
+  });
 }
 
 TEST(ScanIntegratorEquality, AlignedGrid3D) { run_equality(GridGeometry({-3, -2, -1}, {3, 2.5, 2}, 0.25), 1, 400, 600); }
@@ -276,11 +270,7 @@ TEST(ScanIntegratorEquality, StrayWalks) {
   for (const auto& p : {Eigen::Vector3f(2, -2, 0), Eigen::Vector3f(0, 2, -2), Eigen::Vector3f(-2, 0, 2)}) {
     pts.insert(pts.end(), 8, p);
   }
-  const bool default_avx2 = simd::set_avx2(true), default_avx512 = simd::set_avx512(true);
-  for (int build = 0; build < 3; ++build) {
-    simd::set_avx512(build == 0);
-    simd::set_avx2(build < 2);
-    if ((build == 0 && !simd::use_avx512()) || (build == 1 && !simd::use_avx2())) continue;
+  testing::for_each_build([&](int build) {
     OccupancyGrid fast(g), ref(g);
     ScanIntegrator integ(g);
     testing::LegacyScanIntegrator legacy(g);
@@ -297,9 +287,7 @@ TEST(ScanIntegratorEquality, StrayWalks) {
       ASSERT_EQ(bits(fast.map_entropy_bits()), bits(ref.map_entropy_bits())) << where;
       expect_same_maps(fast, ref, where);
     }
-  }
-  simd::set_avx2(default_avx2);
-  simd::set_avx512(default_avx512);
+  });
 }
 
 TEST(ScanIntegratorEquality, PlanarGrid) {
